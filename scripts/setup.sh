@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Installs every dependency of story2motion on Debian 12: Debian packages (apt) and the web demo's
+# npm packages. Idempotent and quick when everything is already there.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+APT_PACKAGES=(
+  cmake ninja-build g++ pkg-config xz-utils ca-certificates
+  libeigen3-dev libglm-dev nlohmann-json3-dev doctest-dev libfast-float-dev libcli11-dev
+  libbenchmark-dev libnanoflann-dev libcpp-httplib-dev wordnet-base
+  clang libclang-rt-14-dev            # libFuzzer and the sanitizers
+  emscripten                          # the WebAssembly build
+  chromium                            # headless browser tests (driven by playwright-core)
+)
+
+missing=()
+for p in "${APT_PACKAGES[@]}"; do
+  if [ "$(dpkg-query -W -f='${db:Status-Status}' "$p" 2>/dev/null)" != "installed" ]; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  echo "setup: node and npm are needed (Node.js 20); install them first" >&2
+  exit 1
+fi
+
+# npm packages of the web demo (three, vite, playwright-core), from its lock file.
+if [ -f web_demo/package-lock.json ]; then
+  stamp=web_demo/node_modules/.s2m-lock
+  if [ ! -f "$stamp" ] || ! cmp -s web_demo/package-lock.json "$stamp"; then
+    echo "setup: npm ci (web_demo)" >&2
+    npm --prefix web_demo ci --no-audit --no-fund --loglevel=error >/dev/null
+    cp web_demo/package-lock.json "$stamp"
+  fi
+fi

@@ -1,0 +1,49 @@
+# Test suites mirror include/s2m/: one doctest executable per folder, discovered by ctest.
+# Built natively and, for the portable suites, with Emscripten and run under node (scripts/test.sh).
+
+add_library(s2m_test_main STATIC main.cpp)
+target_link_libraries(s2m_test_main PUBLIC s2m::s2m doctest::doctest)
+target_compile_definitions(s2m_test_main PUBLIC
+  S2M_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  S2M_SHARED_DIR="${S2M_SHARED_DIR}"
+  S2M_UNPACK_DIR="${CMAKE_BINARY_DIR}/data")
+if(EMSCRIPTEN)
+  # Colour codes break doctest_discover_tests' parsing of the listing.
+  target_compile_definitions(s2m_test_main PUBLIC DOCTEST_CONFIG_COLORS_NONE)
+endif()
+s2m_set_warnings(s2m_test_main)
+
+# s2m_add_test_suite(NAME SOURCES... [PROPERTIES ...])
+function(s2m_add_test_suite name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PROPERTIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE s2m_test_main nlohmann_json::nlohmann_json)
+  s2m_set_warnings(${name})
+  if(EMSCRIPTEN)
+    # Node with the real file system, so fixtures and unpacked takes are read as files.
+    target_link_options(${name} PRIVATE -sNODERAWFS=1 -sALLOW_MEMORY_GROWTH=1 -sEXIT_RUNTIME=1
+                                        -sSTACK_SIZE=1048576)
+  endif()
+  doctest_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES ${ARG_PROPERTIES}
+                         DISCOVERY_TIMEOUT 60)
+endfunction()
+
+s2m_add_test_suite(test_core SOURCES
+  core/test_euler.cpp core/test_rotation6d.cpp core/test_quaternion.cpp core/test_skeleton.cpp
+  core/test_forward_kinematics.cpp core/test_character_frame.cpp)
+
+s2m_add_test_suite(test_io SOURCES
+  io/test_bvh_reader.cpp io/test_bvh_writer.cpp io/test_bvh_malformed.cpp io/test_numbers.cpp)
+
+# Real motion capture: ds1 is unpacked into the build tree once (a ctest fixture), then every
+# take is read. Skips cleanly when ../shared is not there.
+set(S2M_DS1_ARCHIVE "${S2M_SHARED_DIR}/data/bandai/ds1.tar.xz")
+add_test(NAME unpack_ds1 COMMAND ${CMAKE_COMMAND} -DARCHIVE=${S2M_DS1_ARCHIVE}
+         -DDEST=${CMAKE_BINARY_DIR}/data/ds1 -P ${CMAKE_CURRENT_SOURCE_DIR}/unpack.cmake)
+set_tests_properties(unpack_ds1 PROPERTIES FIXTURES_SETUP ds1 TIMEOUT 300)
+s2m_add_test_suite(test_io_realdata SOURCES io/test_bvh_realdata.cpp
+  PROPERTIES FIXTURES_REQUIRED ds1 TIMEOUT 600 LABELS realdata)
+
+if(TARGET s2m_cli AND NOT EMSCRIPTEN)
+  add_subdirectory(cli)
+endif()

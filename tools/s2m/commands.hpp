@@ -1,0 +1,26 @@
+// Each sub-command registers itself on the app and returns what to run when it is chosen.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace s2m::cli {
+
+using command = std::function<int()>;
+
+/// A sub-command: its parser and what runs when it was chosen.
+struct registered {
+    CLI::App* app;
+    command run;
+};
+
+registered add_info(CLI::App& app);
+registered add_convert(CLI::App& app);
+
+/// "--unit" values: a name (m, cm, mm, in, cmu) or meters per file unit; 0 = guess.
+double parse_unit(const std::string& s);
+void add_unit_option(CLI::App& cmd, std::string& unit);
+
+}  // namespace s2m::cli
