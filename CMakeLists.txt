@@ -25,6 +25,7 @@ endif()
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(S2MDependencies)   # find_package of Eigen3, FastFloat (+ nlohmann_json, doctest, ... when needed)
 include(S2MWarnings)       # s2m_set_warnings(target)
+include(S2MEmscripten)     # TEMP-WASM-AGENT
 
 # ---------------------------------------------------------------------------------------------
 # The header-only library: s2m::s2m

@@ -24,7 +24,7 @@ template <class T> struct character_frame {
     vec3<T> origin() const { return {position.x(), T(0), position.y()}; }
 
     /// World point -> character frame.
-    vec3<T> to_local(const vec3<T>& p) const { return local_direction(p - origin()); }
+    vec3<T> to_local(const vec3<T>& p) const { return local_direction(vec3<T>(p - origin())); }
     /// World direction (velocity, axis) -> character frame.
     vec3<T> local_direction(const vec3<T>& d) const {
         // Inverse of the rotation about +Y by yaw: x' = x cos - z sin, z' = x sin + z cos,
@@ -37,12 +37,13 @@ template <class T> struct character_frame {
         const T s = facing.x(), c = facing.y();
         return {c * d.x() + s * d.z(), d.y(), -s * d.x() + c * d.z()};
     }
-    /// Ground point (x, z) and ground direction helpers.
-    vec2<T> to_local(const vec2<T>& g) const {
+    /// Ground point (x, z) -> character frame (x, z).
+    vec2<T> ground_to_local(const vec2<T>& g) const {
         const vec3<T> l = to_local(vec3<T>(g.x(), T(0), g.y()));
         return {l.x(), l.z()};
     }
-    vec2<T> local_direction(const vec2<T>& g) const {
+    /// Ground direction (x, z) -> character frame (x, z).
+    vec2<T> ground_direction_to_local(const vec2<T>& g) const {
         const vec3<T> l = local_direction(vec3<T>(g.x(), T(0), g.y()));
         return {l.x(), l.z()};
     }

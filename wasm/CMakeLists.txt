@@ -1,0 +1,31 @@
+# The embind module s2m_wasm: an ES6 module factory (s2m_wasm.mjs + s2m_wasm.wasm in this build
+# folder) for the web demo (web_demo/ copies both into web_demo/src/generated/) and node.
+#
+# To add bindings, add a .cpp with its own EMSCRIPTEN_BINDINGS(unique_name) block to
+# S2M_WASM_SOURCES; helpers shared by the bindings are in js_util.hpp. Sources are compiled into
+# the executable itself (not a static library) so that no binding block is dropped by the linker.
+set(S2M_WASM_SOURCES
+  bindings.cpp        # version(), bvhInfo(text)
+)
+
+add_executable(s2m_wasm ${S2M_WASM_SOURCES})
+set_target_properties(s2m_wasm PROPERTIES SUFFIX ".mjs")
+target_link_libraries(s2m_wasm PRIVATE s2m::s2m)
+target_include_directories(s2m_wasm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+s2m_set_warnings(s2m_wasm)
+target_link_options(s2m_wasm PRIVATE
+  -lembind
+  -sMODULARIZE=1
+  -sEXPORT_ES6=1
+  -sEXPORT_NAME=createS2M
+  -sALLOW_MEMORY_GROWTH=1
+  -sENVIRONMENT=web,worker      # node works too, given {wasmBinary} (its ES6 node path needs __dirname)
+  -fexceptions)
+
+# The module under node, without a browser: the same checks as tests/browser/smoke.mjs.
+if(S2M_BUILD_TESTS)
+  add_test(NAME wasm_module_node
+           COMMAND ${CMAKE_CROSSCOMPILING_EMULATOR} ${CMAKE_CURRENT_SOURCE_DIR}/test_module.mjs
+                   $<TARGET_FILE:s2m_wasm> ${PROJECT_SOURCE_DIR}/tests/fixtures)
+  set_tests_properties(wasm_module_node PROPERTIES TIMEOUT 60)
+endif()

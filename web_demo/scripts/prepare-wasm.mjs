@@ -1,0 +1,40 @@
+// Puts the embind module (s2m_wasm.mjs + s2m_wasm.wasm) into src/generated/ (git-ignored) for Vite.
+//
+// It is copied from the WebAssembly build, build-wasm/wasm/ (or $S2M_WASM_BUILD_DIR/wasm/). When the
+// module is not there, or S2M_WASM_REBUILD=1, it is built first with
+// `scripts/stages/50-wasm.sh --module-only` (configure + build of that one target, no tests).
+// Run by `npm run build` and `npm run dev` (their pre-scripts).
+import { spawnSync } from 'node:child_process';
+import { copyFileSync, existsSync, mkdirSync } from 'node:fs';
+import { dirname, join, relative, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const demo = resolve(dirname(fileURLToPath(import.meta.url)), '..');
+const root = resolve(demo, '..');
+const buildDir = resolve(root, process.env.S2M_WASM_BUILD_DIR ?? 'build-wasm');
+const from = join(buildDir, 'wasm');
+const to = join(demo, 'src', 'generated');
+const files = ['s2m_wasm.mjs', 's2m_wasm.wasm'];
+
+const missing = () => files.filter((f) => !existsSync(join(from, f)));
+
+if (missing().length > 0 || process.env.S2M_WASM_REBUILD === '1') {
+  console.log(`prepare-wasm: building the module into ${relative(root, from)}/`);
+  const r = spawnSync('bash', [join(root, 'scripts/stages/50-wasm.sh'), '--module-only'], {
+    cwd: root,
+    stdio: 'inherit',
+    env: { ...process.env, S2M_WASM_BUILD_DIR: buildDir },
+  });
+  if (r.status !== 0) {
+    console.error('prepare-wasm: the WebAssembly build failed (scripts/stages/50-wasm.sh --module-only)');
+    process.exit(1);
+  }
+  if (missing().length > 0) {
+    console.error(`prepare-wasm: ${missing().join(', ')} still missing in ${from}`);
+    process.exit(1);
+  }
+}
+
+mkdirSync(to, { recursive: true });
+for (const f of files) copyFileSync(join(from, f), join(to, f));
+console.log(`prepare-wasm: ${files.join(' + ')} -> ${relative(root, to)}/`);
