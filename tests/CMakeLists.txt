@@ -42,7 +42,7 @@ add_test(NAME unpack_ds1 COMMAND ${CMAKE_COMMAND} -DARCHIVE=${S2M_DS1_ARCHIVE}
          -DDEST=${CMAKE_BINARY_DIR}/data/ds1 -P ${CMAKE_CURRENT_SOURCE_DIR}/unpack.cmake)
 set_tests_properties(unpack_ds1 PROPERTIES FIXTURES_SETUP ds1 TIMEOUT 300)
 s2m_add_test_suite(test_io_realdata SOURCES io/test_bvh_realdata.cpp
-  PROPERTIES FIXTURES_REQUIRED ds1 TIMEOUT 600 LABELS realdata)
+  PROPERTIES FIXTURES_REQUIRED "ds1;converted" TIMEOUT 600 LABELS realdata)
 
 if(TARGET s2m_cli AND NOT EMSCRIPTEN)
   add_subdirectory(cli)

@@ -13,6 +13,8 @@ set_target_properties(s2m_wasm PROPERTIES SUFFIX ".mjs")
 target_link_libraries(s2m_wasm PRIVATE s2m::s2m)
 target_include_directories(s2m_wasm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 s2m_set_warnings(s2m_wasm)
+# The bindings catch s2m::error: exceptions on here even if cmake/S2MEmscripten.cmake is not included.
+target_compile_options(s2m_wasm PRIVATE -fexceptions -msimd128)
 target_link_options(s2m_wasm PRIVATE
   -lembind
   -sMODULARIZE=1

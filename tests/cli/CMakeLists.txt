@@ -1,1 +1,12 @@
-
+# Tests of the s2m program as a user runs it: exit status, `error: WHERE: WHAT`, no partial files.
+set(S2M_BIN $<TARGET_FILE:s2m_cli>)
+set(CLI_SH ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.sh)
+set(CLI_WORK ${CMAKE_BINARY_DIR}/cli_work)
+foreach(t usage info malformed convert_fixtures)
+  add_test(NAME cli_${t} COMMAND bash ${CLI_SH} ${t} ${S2M_BIN} ${CLI_WORK}/${t} ${PROJECT_SOURCE_DIR}/tests/fixtures)
+endforeach()
+# Converts every ds1 take and the CMU takes with the program; test_io_realdata then checks the
+# outputs' FK against the inputs.
+add_test(NAME cli_convert_realdata COMMAND bash ${CLI_SH} convert_realdata ${S2M_BIN}
+         ${CMAKE_BINARY_DIR}/converted ${CMAKE_BINARY_DIR}/data/ds1 ${S2M_SHARED_DIR}/data/cmu-sample)
+set_tests_properties(cli_convert_realdata PROPERTIES FIXTURES_REQUIRED ds1 FIXTURES_SETUP converted TIMEOUT 600)

@@ -117,3 +117,25 @@ TEST_CASE("the CMU takes read (31 joints, 120 fps, CMU units) and round-trip") {
         CHECK(lo < 0.15);
     }
 }
+
+TEST_CASE("s2m convert's outputs of every ds1 and CMU take match their inputs within 1e-4 of the unit") {
+    const std::filesystem::path out_dir = std::filesystem::path(S2M_UNPACK_DIR).parent_path() / "converted";
+    std::vector<std::filesystem::path> inputs = test::files_with_extension(test::ds1_data_dir(), ".bvh");
+    for (const auto& p : cmu_takes()) inputs.push_back(p);
+    std::size_t checked = 0;
+    double worst = 0;
+    for (const auto& in : inputs) {
+        const auto out = out_dir / in.filename();
+        if (!std::filesystem::exists(out)) continue;  // not converted in this build (e.g. WebAssembly)
+        CAPTURE(in.filename().string());
+        const auto a = bvh::read_file(in);
+        const auto b = bvh::read_file(out);
+        CHECK(b.meters_per_unit == a.meters_per_unit);
+        const double err = test::max_fk_difference_in_file_units(a, b);
+        CHECK(err <= 1e-4);
+        worst = std::max(worst, err);
+        ++checked;
+    }
+    MESSAGE("checked " << checked << " converted takes; worst FK difference " << worst << " file units");
+    if (checked) CHECK(checked == inputs.size());
+}

@@ -24,7 +24,8 @@
 namespace s2m::bvh {
 
 struct write_options {
-    int precision = 9;   // significant digits of every value
+    int precision = 9;         // significant digits of every value
+    double zero_below = 1e-9;  // motion values smaller than this (file units, degrees) are written as 0
 };
 
 class writer {
@@ -96,7 +97,9 @@ public:
         auto put = [&](double v) {
             if (!first) out += ' ';
             first = false;
-            s2m::detail::append_double(out, v, opt_.precision);
+            // Round-off of the Euler decomposition (1e-15) is written as 0, so that converting a
+            // converted file gives the same text.
+            s2m::detail::append_double(out, std::abs(v) < opt_.zero_below ? 0.0 : v, opt_.precision);
         };
         for (std::size_t j = 0; j < skel_.size(); ++j) {
             const auto& list = layout_[j].list;
