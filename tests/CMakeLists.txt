@@ -35,14 +35,15 @@ s2m_add_test_suite(test_core SOURCES
 s2m_add_test_suite(test_io SOURCES
   io/test_bvh_reader.cpp io/test_bvh_writer.cpp io/test_bvh_malformed.cpp io/test_numbers.cpp)
 
-# Real motion capture: ds1 is unpacked into the build tree once (a ctest fixture), then every
-# take is read. Skips cleanly when ../shared is not there.
-set(S2M_DS1_ARCHIVE "${S2M_SHARED_DIR}/data/bandai/ds1.tar.xz")
-add_test(NAME unpack_ds1 COMMAND ${CMAKE_COMMAND} -DARCHIVE=${S2M_DS1_ARCHIVE}
-         -DDEST=${CMAKE_BINARY_DIR}/data/ds1 -P ${CMAKE_CURRENT_SOURCE_DIR}/unpack.cmake)
-set_tests_properties(unpack_ds1 PROPERTIES FIXTURES_SETUP ds1 TIMEOUT 300)
+# Real motion capture: the Bandai archives are unpacked into the build tree once (ctest fixtures),
+# then every take is read. Skips cleanly when ../shared is not there.
+foreach(n 1 2)
+  add_test(NAME unpack_ds${n} COMMAND ${CMAKE_COMMAND} -DARCHIVE=${S2M_SHARED_DIR}/data/bandai/ds${n}.tar.xz
+           -DDEST=${CMAKE_BINARY_DIR}/data/ds${n} -P ${CMAKE_CURRENT_SOURCE_DIR}/unpack.cmake)
+  set_tests_properties(unpack_ds${n} PROPERTIES FIXTURES_SETUP ds${n} TIMEOUT 600)
+endforeach()
 s2m_add_test_suite(test_io_realdata SOURCES io/test_bvh_realdata.cpp
-  PROPERTIES FIXTURES_REQUIRED "ds1;converted" TIMEOUT 600 LABELS realdata)
+  PROPERTIES FIXTURES_REQUIRED "ds1;ds2;converted" TIMEOUT 900 LABELS realdata)
 
 if(TARGET s2m_cli AND NOT EMSCRIPTEN)
   add_subdirectory(cli)

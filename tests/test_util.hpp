@@ -13,13 +13,15 @@ inline std::filesystem::path fixture(const std::string& relative) {
 }
 inline std::filesystem::path shared_dir() { return S2M_SHARED_DIR; }
 
-/// The unpacked ds1 takes (by the unpack_ds1 ctest fixture), or empty when not available.
-inline std::filesystem::path ds1_data_dir() {
-    const auto d = std::filesystem::path(S2M_UNPACK_DIR) / "ds1" / "dataset" /
-                   "Bandai-Namco-Research-Motiondataset-1" / "data";
+/// The unpacked takes of Bandai archive dsN (by the unpack_dsN ctest fixture), or empty when not
+/// available.
+inline std::filesystem::path bandai_data_dir(int n) {
+    const auto d = std::filesystem::path(S2M_UNPACK_DIR) / ("ds" + std::to_string(n)) / "dataset" /
+                   ("Bandai-Namco-Research-Motiondataset-" + std::to_string(n)) / "data";
     std::error_code ec;
     return std::filesystem::is_directory(d, ec) ? d : std::filesystem::path();
 }
+inline std::filesystem::path ds1_data_dir() { return bandai_data_dir(1); }
 
 inline std::vector<std::filesystem::path> files_with_extension(const std::filesystem::path& dir,
                                                                const std::string& ext) {

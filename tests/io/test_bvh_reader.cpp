@@ -111,7 +111,7 @@ TEST_CASE("a take with zero frames is valid") {
     CHECK(d.skel.size() == 1);
 }
 
-TEST_CASE("reading from memory equals reading the file; the unit option is respected") {
+TEST_CASE("reading from memory equals reading the file and the unit option is respected") {
     const auto path = test::fixture("bvh/good/minimal.bvh");
     const std::string text = io::read_file(path);
     const auto a = bvh::read(text, "minimal.bvh");

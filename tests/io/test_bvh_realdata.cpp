@@ -21,15 +21,18 @@ std::vector<std::filesystem::path> cmu_takes() {
 }
 }  // namespace
 
-TEST_CASE("every Bandai ds1 take reads: 174 takes, 31,914 frames, one skeleton, centimeters, 30 fps") {
-    const auto takes = test::files_with_extension(test::ds1_data_dir(), ".bvh");
-    if (takes.empty()) {
-        MESSAGE("ds1 not available; skipped");
-        return;
-    }
-    CHECK(takes.size() == 174);
-    std::size_t frames = 0;
+namespace {
+// Reads every take of archive dsN and checks what its README promises; returns the skeleton.
+skeleton check_bandai_archive(int n, std::size_t expected_takes, std::size_t expected_frames) {
+    const auto takes = test::files_with_extension(test::bandai_data_dir(n), ".bvh");
     skeleton first;
+    if (takes.empty()) {
+        MESSAGE("ds" << n << " not available; skipped");
+        return first;
+    }
+    CHECK(takes.size() == expected_takes);
+    std::size_t frames = 0, standing = 0, outside = 0;
+    double lowest = 1e9, highest = -1e9;
     for (const auto& path : takes) {
         CAPTURE(path.filename().string());
         const auto d = bvh::read_file(path);
@@ -40,34 +43,35 @@ TEST_CASE("every Bandai ds1 take reads: 174 takes, 31,914 frames, one skeleton, 
         CHECK(d.motion.fps() == 30.0);
         if (first.empty()) first = d.skel;
         CHECK(d.skel.same_hierarchy(first));
-    }
-    CHECK(first.names == bandai_joints);
-    CHECK(frames == 31914);
-}
 
-TEST_CASE("Bandai ds1: in standing frames the lowest Toes joint is 0 to 8 cm above the floor") {
-    const auto takes = test::files_with_extension(test::ds1_data_dir(), ".bvh");
-    if (takes.empty()) return;
-    std::size_t standing = 0, outside = 0;
-    double lowest = 1e9, highest = -1e9;
-    for (const auto& path : takes) {
-        const auto d = bvh::read_file(path);
-        const std::size_t n = d.skel.size(), tl = d.skel.index_of("Toes_L"), tr = d.skel.index_of("Toes_R");
+        // Standing frames: both toes still (under 5 cm/s); the lowest toe is 0 to 8 cm up.
+        const std::size_t nj = d.skel.size(), tl = d.skel.index_of("Toes_L"), tr = d.skel.index_of("Toes_R");
         const auto p = global_positions(d.skel, d.motion);
         for (std::size_t f = 1; f < d.motion.frame_count(); ++f) {
-            // Standing: both toes still (under 5 cm/s).
-            const double vl = (p[f * n + tl] - p[(f - 1) * n + tl]).norm() / d.motion.frame_time;
-            const double vr = (p[f * n + tr] - p[(f - 1) * n + tr]).norm() / d.motion.frame_time;
+            const double vl = (p[f * nj + tl] - p[(f - 1) * nj + tl]).norm() / d.motion.frame_time;
+            const double vr = (p[f * nj + tr] - p[(f - 1) * nj + tr]).norm() / d.motion.frame_time;
             if (vl >= 0.05 || vr >= 0.05) continue;
             ++standing;
-            const double h = std::min(p[f * n + tl].y(), p[f * n + tr].y());
+            const double h = std::min(p[f * nj + tl].y(), p[f * nj + tr].y());
             lowest = std::min(lowest, h), highest = std::max(highest, h);
             if (h < 0.0 || h > 0.08) ++outside;
         }
     }
-    MESSAGE("standing frames: " << standing << ", lowest toe from " << lowest << " to " << highest << " m");
-    CHECK(standing > 5000);
+    CHECK(frames == expected_frames);
+    MESSAGE("ds" << n << ": " << takes.size() << " takes, " << frames << " frames; " << standing
+                 << " standing frames, lowest toe from " << lowest << " to " << highest << " m");
+    CHECK(standing > frames / 10);
     CHECK(outside == 0);
+    return first;
+}
+}  // namespace
+
+// ds1: 174 takes and 31,914 frames; ds2: 2,902 takes and 384,931 frames (data README).
+TEST_CASE("every Bandai take of ds1 and ds2 reads: one skeleton in centimeters at 30 fps with the toes on the floor when standing") {
+    const skeleton s1 = check_bandai_archive(1, 174, 31914);
+    if (!s1.empty()) CHECK(s1.names == bandai_joints);
+    const skeleton s2 = check_bandai_archive(2, 2902, 384931);
+    if (!s1.empty() && !s2.empty()) CHECK(s1.same_hierarchy(s2));
 }
 
 TEST_CASE("Bandai ds1: write then read keeps FK within 1e-4 cm for every take") {
@@ -85,7 +89,7 @@ TEST_CASE("Bandai ds1: write then read keeps FK within 1e-4 cm for every take") 
     MESSAGE("worst FK difference: " << worst << " cm");
 }
 
-TEST_CASE("the CMU takes read (31 joints, 120 fps, CMU units) and round-trip") {
+TEST_CASE("the CMU takes read as 31 joints at 120 fps in CMU units and round-trip") {
     const auto takes = cmu_takes();
     if (takes.empty()) {
         MESSAGE("../shared/data/cmu-sample not available; skipped");

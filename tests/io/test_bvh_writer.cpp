@@ -32,7 +32,7 @@ TEST_CASE("write then read gives back the forward kinematics of every good fixtu
     }
 }
 
-TEST_CASE("the written layout is the input's, completed; output is deterministic") {
+TEST_CASE("the written layout is the input's completed and the output is deterministic") {
     const auto d = bvh::read_file(test::fixture("bvh/good/channel_orders.bvh"), {1.0});
     const std::string text = bvh::write(d);
     CHECK(text == bvh::write(d));
