@@ -141,16 +141,23 @@ inline void append_clip(const motion_model& m, rng& r, std::size_t frames, std::
             bump_w[l][h] = r.uniform(10.0, 40.0);
         }
     }
-    const double dt = 1.0 / fps, tau = 1.0;
+    const double dt = 1.0 / fps;
+    // Slow variation within a take (0.05-0.5 Hz): smooth, so velocities stay smooth as in motion capture.
+    double drift_f[latent_dim + 2][2], drift_p[latent_dim + 2][2];
+    for (auto& row : drift_f) for (auto& v : row) v = r.uniform(0.05, 0.5);
+    for (auto& row : drift_p) for (auto& v : row) v = r.uniform(0.0, 2.0 * std::numbers::pi);
+    auto drift = [&](std::size_t l, double t) {
+        return std::sin(2.0 * std::numbers::pi * drift_f[l][0] * t + drift_p[l][0]) +
+               0.5 * std::sin(2.0 * std::numbers::pi * drift_f[l][1] * t + drift_p[l][1]);
+    };
     // The trajectory needs 30 frames beyond each one: simulate them and clamp (as extractors do at clip ends).
     const std::size_t sim = frames + 31;
     std::vector<double> z(sim * latent_dim), heading(sim), speed(sim);
-    double drift[latent_dim] = {}, turn_noise = 0.0, speed_noise = 0.0, h = 0.0;
+    double h = 0.0;
     for (std::size_t f = 0; f < sim; ++f) {
         const std::size_t fc = std::min(f, frames - 1);
         const double t = t0 + static_cast<double>(fc) * dt;
         for (std::size_t l = 0; l < latent_dim; ++l) {
-            drift[l] += -drift[l] * dt / tau + 0.15 * std::sqrt(2.0 * dt / tau) * r.normal();
             double v = 0.0;
             for (int hh = 0; hh < 3; ++hh) {
                 if (k.periodic) {
@@ -160,13 +167,11 @@ inline void append_clip(const motion_model& m, rng& r, std::size_t frames, std::
                     v += 2.0 * k.amp[l][hh] * std::exp(-0.5 * x * x);
                 }
             }
-            z[f * latent_dim + l] = st.amp[l] * jitter[l] * v + st.offset[l] + drift[l];
+            z[f * latent_dim + l] = st.amp[l] * jitter[l] * v + st.offset[l] + 0.15 * drift(l, t);
         }
-        turn_noise += -turn_noise * dt + 0.3 * std::sqrt(2.0 * dt) * r.normal();
-        speed_noise += -speed_noise * dt + 0.1 * std::sqrt(2.0 * dt) * r.normal();
-        speed[f] = std::max(0.0, k.speed * st.speed + speed_noise);
+        speed[f] = std::max(0.0, k.speed * st.speed * (1.0 + 0.1 * drift(latent_dim, t)));
         heading[f] = h;
-        h += (k.turn + turn_noise) * dt;
+        h += (k.turn + 0.3 * drift(latent_dim + 1, t)) * dt;
     }
     auto joint = [&](std::size_t f, std::size_t j) {
         const double* zf = &z[f * latent_dim];

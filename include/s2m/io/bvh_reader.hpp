@@ -378,8 +378,8 @@ inline document read(std::string_view text, std::string_view source = "<memory>"
 
 /// Reads a BVH file; the clip is named after the file's stem.
 inline document read_file(const std::filesystem::path& path, const read_options& options = {}) {
-    const std::string text = io::read_file(path);
-    document d = read(text, path.string(), options);
+    const io::mapped_file file(path);
+    document d = read(file.text(), path.string(), options);
     d.motion.name = path.stem().string();
     return d;
 }

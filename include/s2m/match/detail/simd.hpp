@@ -12,6 +12,10 @@
 #include <cstdint>
 #include <cstring>
 
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__AVX__)
+#include <immintrin.h>
+#endif
+
 namespace s2m::match::detail {
 
 inline constexpr std::size_t lanes = 8;
@@ -22,9 +26,25 @@ constexpr std::size_t padded_dim(std::size_t d) noexcept { return (d + lanes - 1
 typedef float f8 __attribute__((vector_size(32)));
 typedef std::uint32_t u8 __attribute__((vector_size(32)));
 
+typedef std::int32_t i8 __attribute__((vector_size(32)));
+
 inline void load(f8& v, const float* p) noexcept { std::memcpy(&v, p, sizeof v); }
 inline void zero(f8& v) noexcept { v = f8{}; }
+inline void broadcast(f8& v, float x) noexcept { v = f8{} + x; }
 inline float lane(const f8& v, int i) noexcept { return v[i]; }
+/// Whether any lane is <= limit (a lane still in the running).
+inline bool any_le(const f8& v, float limit) noexcept {
+#if defined(__AVX__)
+    __m256 m;
+    std::memcpy(&m, &v, sizeof m);
+    return _mm256_movemask_ps(_mm256_cmp_ps(m, _mm256_set1_ps(limit), _CMP_LE_OQ)) != 0;
+#else
+    const i8 le = v <= limit;
+    std::int32_t any = 0;
+    for (int i = 0; i < 8; ++i) any |= le[i];
+    return any != 0;
+#endif
+}
 /// acc += (a - b)^2
 inline void add_sq_diff(f8& acc, const f8& a, const f8& b) noexcept {
     const f8 d = a - b;
@@ -55,7 +75,15 @@ struct f8 {
 };
 inline void load(f8& v, const float* p) noexcept { std::memcpy(v.v, p, sizeof v.v); }
 inline void zero(f8& v) noexcept { v = f8{}; }
+inline void broadcast(f8& v, float x) noexcept {
+    for (auto& e : v.v) e = x;
+}
 inline float lane(const f8& v, int i) noexcept { return v.v[i]; }
+inline bool any_le(const f8& v, float limit) noexcept {
+    bool any = false;
+    for (float e : v.v) any |= e <= limit;
+    return any;
+}
 inline void add_sq_diff(f8& acc, const f8& a, const f8& b) noexcept {
     for (std::size_t i = 0; i < lanes; ++i) {
         const float d = a.v[i] - b.v[i];

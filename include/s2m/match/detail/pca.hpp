@@ -1,0 +1,106 @@
+// Principal axes of a weighted point set, for indices that search in a rotated frame.
+//
+// A rotation preserves L2 distances, so searching rotated points is exact up to float rounding of the
+// rotated coordinates; with the largest-variance axes first, box bounds and partial distances grow
+// fastest in the first dimensions and prune early. The weights are folded in (axis a of a point x is
+// sum_d T[a][d] (x_d - mean_d) with T = basis^T diag(sqrt(w))), and everything is computed in double.
+#pragma once
+
+#include <s2m/match/points.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <numeric>
+#include <span>
+#include <vector>
+
+namespace s2m::match::detail {
+
+struct principal_frame {
+    std::size_t dim = 0;
+    std::vector<double> mean;        // per input dimension
+    std::vector<double> transform;   // dim x dim, row a = output axis a
+    std::vector<double> variance;    // per output axis, decreasing
+
+    /// Transforms one point (`dim` floats) into `out` (`dim` floats). Points and queries go through
+    /// this same function, so equal inputs give bitwise equal outputs. Four partial sums in a fixed
+    /// order: without them the compiler may not vectorise a double reduction.
+    void apply(const float* x, float* out) const noexcept {
+        for (std::size_t a = 0; a < dim; ++a) {
+            const double* t = transform.data() + a * dim;
+            double s[4] = {0.0, 0.0, 0.0, 0.0};
+            std::size_t d = 0;
+            for (; d + 4 <= dim; d += 4)
+                for (std::size_t l = 0; l < 4; ++l)
+                    s[l] += t[d + l] * (static_cast<double>(x[d + l]) - mean[d + l]);
+            for (; d < dim; ++d) s[0] += t[d] * (static_cast<double>(x[d]) - mean[d]);
+            out[a] = static_cast<float>((s[0] + s[2]) + (s[1] + s[3]));
+        }
+    }
+};
+
+/// The principal frame of `points` under per-dimension weights `w`. With `rotate` false, the frame
+/// only scales by sqrt(w) and orders the dimensions by decreasing weighted variance: no mixing, and
+/// no centring, so each output is one rounding of sqrt(w_d) x_d.
+template <point_source Points>
+principal_frame principal_axes(const Points& points, std::span<const float> w, bool rotate) {
+    const std::size_t n = points.size(), dim = points.dim();
+    const auto D = static_cast<Eigen::Index>(dim);
+    principal_frame f;
+    f.dim = dim;
+    std::vector<double> sw(dim);
+    for (std::size_t d = 0; d < dim; ++d) sw[d] = std::sqrt(static_cast<double>(w[d]));
+
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(D);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t d = 0; d < dim; ++d) mean[static_cast<Eigen::Index>(d)] += static_cast<double>(points.coord(i, d));
+    if (n) mean /= static_cast<double>(n);
+    // Weighted, centred scatter, in blocks of rows so it runs as a matrix product.
+    Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(D, D);
+    constexpr std::size_t block = 512;
+    Eigen::MatrixXd rows(D, static_cast<Eigen::Index>(block));
+    for (std::size_t b = 0; b < n; b += block) {
+        const std::size_t m = std::min(block, n - b);
+        for (std::size_t j = 0; j < m; ++j)
+            for (std::size_t d = 0; d < dim; ++d)
+                rows(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(j)) =
+                    sw[d] * (static_cast<double>(points.coord(b + j, d)) - mean[static_cast<Eigen::Index>(d)]);
+        scatter.selfadjointView<Eigen::Lower>().rankUpdate(rows.leftCols(static_cast<Eigen::Index>(m)));
+    }
+    scatter = scatter.selfadjointView<Eigen::Lower>();
+    if (n) scatter /= static_cast<double>(n);
+
+    Eigen::MatrixXd basis = Eigen::MatrixXd::Identity(D, D);   // columns: output axes
+    Eigen::VectorXd variance = scatter.diagonal();
+    if (rotate) {
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scatter);
+        if (eig.info() == Eigen::Success) {
+            basis = eig.eigenvectors();
+            variance = eig.eigenvalues();
+        }   // else keep the identity: still exact, only slower
+        f.mean.assign(mean.data(), mean.data() + D);
+    } else {
+        f.mean.assign(dim, 0.0);
+    }
+    // Largest variance first (Eigen sorts eigenvalues increasingly; the diagonal is unsorted).
+    std::vector<std::size_t> order(dim);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return variance[static_cast<Eigen::Index>(a)] > variance[static_cast<Eigen::Index>(b)];
+    });
+    f.transform.assign(dim * dim, 0.0);
+    f.variance.resize(dim);
+    for (std::size_t a = 0; a < dim; ++a) {
+        const auto col = static_cast<Eigen::Index>(order[a]);
+        f.variance[a] = std::max(0.0, variance[col]);
+        for (std::size_t d = 0; d < dim; ++d)
+            f.transform[a * dim + d] = basis(static_cast<Eigen::Index>(d), col) * sw[d];
+    }
+    return f;
+}
+
+}  // namespace s2m::match::detail
