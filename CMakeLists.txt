@@ -25,7 +25,7 @@ endif()
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(S2MDependencies)   # find_package of Eigen3, FastFloat (+ nlohmann_json, doctest, ... when needed)
 include(S2MWarnings)       # s2m_set_warnings(target)
-include(S2MEmscripten)     # TEMP-WASM-AGENT
+include(S2MEmscripten)     # -fexceptions -msimd128 for Emscripten builds (no-op otherwise)
 
 # ---------------------------------------------------------------------------------------------
 # The header-only library: s2m::s2m
@@ -36,7 +36,9 @@ target_include_directories(s2m INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(s2m INTERFACE cxx_std_20)
-target_link_libraries(s2m INTERFACE Eigen3::Eigen FastFloat::fast_float)
+target_link_libraries(s2m INTERFACE Eigen3::Eigen FastFloat::fast_float nlohmann_json::nlohmann_json)
+# Installed consumers find xxhash.h in the system include folder, where libxxhash-dev puts it.
+target_include_directories(s2m SYSTEM INTERFACE $<BUILD_INTERFACE:${S2M_XXHASH_INCLUDE_DIR}>)
 
 if(S2M_BUILD_TOOLS)
   add_subdirectory(tools/s2m)

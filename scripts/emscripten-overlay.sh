@@ -4,7 +4,7 @@
 # Makes DIR an overlay prefix for `emcmake cmake -DCMAKE_FIND_ROOT_PATH=DIR`. Emscripten's toolchain
 # searches packages in find-root mode ONLY, so Debian's header-only packages in /usr are invisible to
 # it. The overlay holds:
-#   DIR/include/{eigen3,glm,nlohmann,doctest,fast_float}   symlinks to the folders in /usr/include
+#   DIR/include/{eigen3,glm,nlohmann,doctest,fast_float,xxhash.h,xxh3.h}  symlinks into /usr/include
 #   DIR/share/eigen3/cmake, DIR/lib/cmake/{FastFloat,doctest}, DIR/share/cmake/{nlohmann_json,glm}
 #                                                          copies of the packages' CMake configs,
 #                                                          patched so that every "/usr" they hard-code
@@ -27,6 +27,8 @@ headers=(
   "nlohmann:/usr/include/nlohmann"
   "doctest:/usr/include/doctest"
   "fast_float:/usr/include/fast_float"
+  "xxhash.h:/usr/include/xxhash.h"
+  "xxh3.h:/usr/include/xxh3.h"
 )
 # CMake config folders: host folder -> place in the overlay (same path relative to the prefix, so
 # the configs' own "three folders up" prefix computation lands on DIR).
@@ -41,7 +43,7 @@ configs=(
 mkdir -p "$dir/include"
 for entry in "${headers[@]}"; do
   name=${entry%%:*}; src=${entry#*:}
-  if [ ! -d "$src" ]; then
+  if [ ! -e "$src" ]; then
     echo "emscripten-overlay: $src is missing (scripts/setup.sh installs it)" >&2
     exit 1
   fi

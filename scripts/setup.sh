@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 
 APT_PACKAGES=(
   cmake ninja-build g++ pkg-config xz-utils ca-certificates
-  libeigen3-dev libglm-dev nlohmann-json3-dev doctest-dev libfast-float-dev libcli11-dev
+  libeigen3-dev libglm-dev nlohmann-json3-dev doctest-dev libfast-float-dev libcli11-dev libxxhash-dev
   libbenchmark-dev libnanoflann-dev libcpp-httplib-dev wordnet-base
   clang libclang-rt-14-dev            # libFuzzer and the sanitizers
   emscripten                          # the WebAssembly build

@@ -22,10 +22,10 @@ function(s2m_add_test_suite name)
   if(EMSCRIPTEN)
     # Node with the real file system, so fixtures and unpacked takes are read as files.
     target_link_options(${name} PRIVATE -sNODERAWFS=1 -sALLOW_MEMORY_GROWTH=1 -sEXIT_RUNTIME=1
-                                        -sSTACK_SIZE=1048576)
+                                        -sTOTAL_STACK=1048576)
   endif()
   doctest_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES ${ARG_PROPERTIES}
-                         DISCOVERY_TIMEOUT 60)
+)
 endfunction()
 
 s2m_add_test_suite(test_core SOURCES
@@ -40,10 +40,12 @@ s2m_add_test_suite(test_io SOURCES
 foreach(n 1 2)
   add_test(NAME unpack_ds${n} COMMAND ${CMAKE_COMMAND} -DARCHIVE=${S2M_SHARED_DIR}/data/bandai/ds${n}.tar.xz
            -DDEST=${CMAKE_BINARY_DIR}/data/ds${n} -P ${CMAKE_CURRENT_SOURCE_DIR}/unpack.cmake)
-  set_tests_properties(unpack_ds${n} PROPERTIES FIXTURES_SETUP ds${n} TIMEOUT 600)
+  # One fixture name for everything the real-data suite needs (a list would be flattened on its way
+  # through doctest_discover_tests' PROPERTIES).
+  set_tests_properties(unpack_ds${n} PROPERTIES FIXTURES_SETUP "ds${n};realdata" TIMEOUT 600)
 endforeach()
 s2m_add_test_suite(test_io_realdata SOURCES io/test_bvh_realdata.cpp
-  PROPERTIES FIXTURES_REQUIRED "ds1;ds2;converted" TIMEOUT 900 LABELS realdata)
+  PROPERTIES FIXTURES_REQUIRED realdata TIMEOUT 900 LABELS realdata)
 
 if(TARGET s2m_cli AND NOT EMSCRIPTEN)
   add_subdirectory(cli)

@@ -9,6 +9,8 @@
 //                          or recorded page error, with a clear message
 //   fixtureText(rel)       the text of tests/fixtures/REL
 //
+// S2M_DEMO_URL=http://127.0.0.1:5173/ runs the tests against a running server instead (npm run dev).
+//
 // The page is served from web_demo/dist/ (npm --prefix web_demo run build). Every request that does
 // not go to the local server is aborted and counted as an error: the demo must work offline.
 import { createServer } from 'node:http';
@@ -215,15 +217,19 @@ export async function runBrowserTest(name, fn, { timeoutMs = 180_000, serve = {}
     process.exit(1);
   }, timeoutMs);
   try {
-    try {
-      statSync(join(DIST, 'index.html'));
-    } catch {
-      throw new Error(`${join(DIST, 'index.html')} is missing: run \`npm --prefix web_demo run build\``);
+    let url = process.env.S2M_DEMO_URL;
+    if (!url) {
+      try {
+        statSync(join(DIST, 'index.html'));
+      } catch {
+        throw new Error(`${join(DIST, 'index.html')} is missing: run \`npm --prefix web_demo run build\``);
+      }
+      server = await serveStatic(DIST, serve);
+      url = server.url;
     }
-    server = await serveStatic(DIST, serve);
     browser = await launchBrowser();
-    ({ page, errors } = await openDemo(browser.context, server.url));
-    await fn({ page, url: server.url, errors });
+    ({ page, errors } = await openDemo(browser.context, url));
+    await fn({ page, url, errors });
   } catch (e) {
     problems.push(e?.stack ?? String(e));
   } finally {

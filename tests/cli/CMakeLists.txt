@@ -9,4 +9,4 @@ endforeach()
 # outputs' FK against the inputs.
 add_test(NAME cli_convert_realdata COMMAND bash ${CLI_SH} convert_realdata ${S2M_BIN}
          ${CMAKE_BINARY_DIR}/converted ${CMAKE_BINARY_DIR}/data/ds1 ${S2M_SHARED_DIR}/data/cmu-sample)
-set_tests_properties(cli_convert_realdata PROPERTIES FIXTURES_REQUIRED ds1 FIXTURES_SETUP converted TIMEOUT 600)
+set_tests_properties(cli_convert_realdata PROPERTIES FIXTURES_REQUIRED ds1 FIXTURES_SETUP realdata TIMEOUT 600)

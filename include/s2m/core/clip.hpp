@@ -46,6 +46,13 @@ template <class T> struct pose {
     operator pose_view<T>() const noexcept { return {rotations, translations}; }
 };
 
+/// Frames per second of a frame time; one written with few digits (0.0333333) snaps to the whole rate.
+inline double fps_of_frame_time(double frame_time) noexcept {
+    const double f = 1.0 / frame_time;
+    const double r = std::round(f);
+    return std::abs(f - r) <= 1e-4 * r ? r : f;
+}
+
 template <class T> struct basic_clip {
     std::string name;
     clip_labels labels;
@@ -56,12 +63,7 @@ template <class T> struct basic_clip {
 
     std::size_t frame_count() const noexcept { return joint_count ? rotations.size() / joint_count : 0; }
 
-    /// Frames per second; a frame time written with few digits (0.0333333) snaps to the whole rate.
-    double fps() const noexcept {
-        const double f = 1.0 / frame_time;
-        const double r = std::round(f);
-        return std::abs(f - r) <= 1e-4 * r ? r : f;
-    }
+    double fps() const noexcept { return fps_of_frame_time(frame_time); }
     double duration() const noexcept { return double(frame_count()) * frame_time; }
 
     pose_view<T> frame(std::size_t f) const noexcept {
