@@ -35,6 +35,10 @@ s2m_add_test_suite(test_core SOURCES
 s2m_add_test_suite(test_io SOURCES
   io/test_bvh_reader.cpp io/test_bvh_writer.cpp io/test_bvh_malformed.cpp io/test_numbers.cpp)
 
+s2m_add_test_suite(test_features SOURCES features/test_features.cpp)
+
+s2m_add_test_suite(test_db SOURCES db/test_database.cpp)
+
 # Real motion capture: the Bandai archives are unpacked into the build tree once (ctest fixtures),
 # then every take is read. Skips cleanly when ../shared is not there.
 foreach(n 1 2)

@@ -1,0 +1,122 @@
+// The motion database: clips of one skeleton, their frames concatenated, with per-frame contacts
+// and matching features (raw and normalised). Runtime data is float; building and FK use double.
+//
+// Terms: a clip is a database take; frames are numbered globally across clips (clip c covers
+// [clips[c].first_frame, first_frame + frame_count)).
+#pragma once
+
+#include <s2m/core/clip.hpp>
+#include <s2m/core/error.hpp>
+#include <s2m/core/skeleton.hpp>
+#include <s2m/features/contacts.hpp>
+#include <s2m/features/kinematics.hpp>
+#include <s2m/features/layout.hpp>
+#include <s2m/features/normalizer.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace s2m {
+
+struct db_clip {
+    std::string name;
+    clip_labels labels;
+    std::uint32_t first_frame = 0;
+    std::uint32_t frame_count = 0;
+    double frame_time = 1.0 / 30.0;
+
+    std::uint32_t end_frame() const noexcept { return first_frame + frame_count; }
+    double fps() const noexcept { return fps_of_frame_time(frame_time); }
+};
+
+struct motion_database {
+    skeleton skel;
+    character_root root;
+    contact_rule contacts_rule;
+    std::vector<std::uint32_t> translated_joints;  // joints with animated translation (Bandai: Hips)
+    std::vector<db_clip> clips;
+
+    std::vector<quatf> rotations;        // frame_count() * joints, local
+    std::vector<vec3f> translations;     // frame_count() * translated_joints.size(), local, meters
+    std::vector<std::uint8_t> contacts;  // one byte per frame: bits Foot_L, Toes_L, Foot_R, Toes_R
+
+    feature_layout layout;
+    feature_normalizer::scaling scaling = feature_normalizer::scaling::per_dimension;
+    std::vector<float> features;         // frame_count() * layout.dimension(), raw
+    feature_normalizer normalizer;
+    std::vector<float> normalized;       // frame_count() * layout.dimension()
+
+    std::string provenance;              // how it was built and under which license (free text)
+
+    std::size_t joint_count() const noexcept { return skel.size(); }
+    std::size_t frame_count() const noexcept { return joint_count() ? rotations.size() / joint_count() : 0; }
+    std::size_t feature_dimension() const noexcept { return layout.dimension(); }
+
+    /// The clip holding global frame f.
+    std::size_t clip_of(std::size_t f) const noexcept {
+        auto it = std::upper_bound(clips.begin(), clips.end(), f,
+                                   [](std::size_t v, const db_clip& c) { return v < c.first_frame; });
+        return std::size_t(it - clips.begin()) - 1;
+    }
+
+    std::span<const float> normalized_row(std::size_t f) const noexcept {
+        const std::size_t d = feature_dimension();
+        return std::span(normalized).subspan(f * d, d);
+    }
+
+    /// The local pose of global frame f (translations of unanimated joints are their offsets).
+    template <class T> void pose_at(std::size_t f, pose<T>& out) const {
+        const std::size_t n = joint_count();
+        out.rotations.resize(n);
+        out.translations.resize(n);
+        for (std::size_t j = 0; j < n; ++j) {
+            out.rotations[j] = rotations[f * n + j].template cast<T>();
+            out.translations[j] = skel.offsets[j].template cast<T>();
+        }
+        const std::size_t t = translated_joints.size();
+        for (std::size_t i = 0; i < t; ++i)
+            out.translations[translated_joints[i]] = translations[f * t + i].template cast<T>();
+    }
+
+    /// A clip of the database as a stand-alone basic_clip (for writing or blending).
+    clip clip_motion(std::size_t c) const {
+        const db_clip& info = clips[c];
+        clip out;
+        out.name = info.name;
+        out.labels = info.labels;
+        out.frame_time = info.frame_time;
+        out.joint_count = joint_count();
+        pose<double> p;
+        for (std::uint32_t f = info.first_frame; f < info.end_frame(); ++f) {
+            pose_at(f, p);
+            out.append(p);
+        }
+        return out;
+    }
+
+    /// Recomputes what is derived from the motion: contacts and raw features (per clip, from its
+    /// kinematics), the normaliser (fitted on all frames) and the normalised features.
+    void compute_derived() {
+        const std::size_t n = frame_count(), d = feature_dimension();
+        contacts.assign(n, 0);
+        features.assign(n * d, 0.0f);
+        clip_kinematics k;
+        const layout_extractor extract{&layout};
+        for (std::size_t c = 0; c < clips.size(); ++c) {
+            k.compute(skel, clip_motion(c), root);
+            const std::uint32_t f0 = clips[c].first_frame;
+            detect_contacts(k, contacts_rule, std::span(contacts).subspan(f0, clips[c].frame_count));
+            for (std::uint32_t f = 0; f < clips[c].frame_count; ++f)
+                extract.extract(k, f, std::span(features).subspan((f0 + f) * d, d));
+        }
+        normalizer.fit(features, layout, scaling);
+        normalized.resize(features.size());
+        for (std::size_t f = 0; f < n; ++f)
+            normalizer.apply(std::span<const float>(features).subspan(f * d, d), std::span(normalized).subspan(f * d, d));
+    }
+};
+
+}  // namespace s2m
