@@ -48,7 +48,7 @@ foreach(n 1 2)
   # through doctest_discover_tests' PROPERTIES).
   set_tests_properties(unpack_ds${n} PROPERTIES FIXTURES_SETUP "ds${n};realdata" TIMEOUT 600)
 endforeach()
-s2m_add_test_suite(test_io_realdata SOURCES io/test_bvh_realdata.cpp
+s2m_add_test_suite(test_realdata SOURCES io/test_bvh_realdata.cpp db/test_database_realdata.cpp
   PROPERTIES FIXTURES_REQUIRED realdata TIMEOUT 900 LABELS realdata)
 
 if(TARGET s2m_cli AND NOT EMSCRIPTEN)

@@ -5,6 +5,8 @@ set(CLI_WORK ${CMAKE_BINARY_DIR}/cli_work)
 foreach(t usage info malformed convert_fixtures)
   add_test(NAME cli_${t} COMMAND bash ${CLI_SH} ${t} ${S2M_BIN} ${CLI_WORK}/${t} ${PROJECT_SOURCE_DIR}/tests/fixtures)
 endforeach()
+add_test(NAME cli_build_db COMMAND bash ${CLI_SH} build_db ${S2M_BIN} ${CLI_WORK}/build_db
+         ${PROJECT_SOURCE_DIR}/tests/fixtures ${S2M_SHARED_DIR}/data/cmu-sample)
 # Converts every ds1 take and the CMU takes with the program; test_io_realdata then checks the
 # outputs' FK against the inputs.
 add_test(NAME cli_convert_realdata COMMAND bash ${CLI_SH} convert_realdata ${S2M_BIN}

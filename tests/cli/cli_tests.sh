@@ -72,5 +72,38 @@ convert_realdata)
   done
   echo "converted $n takes"
   ;;
+build_db)
+  fixtures=$1 cmu=$2
+  # Another skeleton with a manifest (CMU takes: LeftAnkle, lhand, ... found by joint role).
+  if [ -d "$cmu" ]; then
+    cat >"$work/manifest.json" <<'JSON'
+{"131_01.bvh": {"content": "walk", "text": "start, walk, stop"},
+ "131_02.bvh": {"content": "walk", "style": "normal"},
+ "131_03.bvh": {"content": "hop", "text": "start, hop, stop"}}
+JSON
+    "$s2m" build-db --quiet --bvh "$cmu" --manifest "$work/manifest.json" --out "$work/cmu.s2mdb" || fail "build-db cmu"
+    "$s2m" info --db "$work/cmu.s2mdb" >"$work/cmu.json" || fail "info --db"
+    node -e '
+      const j = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
+      const ok = j.clips === 3 && j.fps === 120 && j.joints === 31 && j.contents.walk === 2 && j.contents.hop === 1 &&
+                 j.feature_dimension === 45 && j.frames > 1000;
+      if (!ok) { console.error("unexpected database info:", j); process.exit(1); }' "$work/cmu.json" || fail "info --db JSON"
+    expect_error 2 "$cmu/131_01.bvh" "$s2m" build-db --bvh "$cmu" --out "$work/x.s2mdb"      # no labels
+    printf '{"131_01.bvh": {"content": 7}}' >"$work/bad.json"
+    expect_error 2 "$work/bad.json: /131_01.bvh/content" "$s2m" build-db --bvh "$cmu" --manifest "$work/bad.json" --out "$work/x.s2mdb"
+    printf '{"131_01.bvh": ' >"$work/broken.json"
+    expect_error 2 "$work/broken.json" "$s2m" build-db --bvh "$cmu" --manifest "$work/broken.json" --out "$work/x.s2mdb"
+    # Two skeletons in one database.
+    cp "$fixtures/bvh/good/minimal.bvh" "$work/dataset-1_walk_normal_001.bvh"
+    expect_error 2 "$work/dataset-1_walk_normal_001.bvh" "$s2m" build-db --bvh "$cmu" "$work/dataset-1_walk_normal_001.bvh" \
+      --manifest "$work/manifest.json" --out "$work/x.s2mdb"
+    [ ! -e "$work/x.s2mdb" ] || fail "a failed build-db left its output"
+    # A corrupt database: exit 2 with file@offset.
+    head -c 1000 "$work/cmu.s2mdb" >"$work/cut.s2mdb"
+    expect_error 2 "$work/cut.s2mdb@[0-9]+" "$s2m" info --db "$work/cut.s2mdb"
+  fi
+  expect_error 2 "/nonexistent" "$s2m" build-db --bvh /nonexistent --out "$work/x.s2mdb"
+  expect_error 2 "$fixtures/bvh/bad/binary.bvh" "$s2m" build-db --bvh "$fixtures/bvh/bad" --out "$work/x.s2mdb"
+  ;;
 *) fail "unknown test $test" ;;
 esac

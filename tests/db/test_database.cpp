@@ -8,6 +8,7 @@
 #include <doctest/doctest.h>
 
 #include <random>
+#include <set>
 
 using namespace s2m;
 
@@ -81,8 +82,8 @@ TEST_CASE("the builder concatenates clips and keeps only animated translations")
     CHECK(db.clip_of(134) == 2);
     CHECK(db.translated_joints == std::vector<std::uint32_t>{0});
     CHECK(db.translations.size() == db.frame_count());
-    CHECK(db.features.size() == db.frame_count() * 45);
-    CHECK(db.normalized.size() == db.features.size());
+    CHECK(db.normalized.size() == db.frame_count() * 45);
+    CHECK(db.feature_dimension() == 45);
     CHECK(db.clips[2].labels.style == "happy");
     CHECK(db.clips[0].fps() == 30.0);
     // A frame's pose is the take's.
@@ -191,4 +192,19 @@ TEST_CASE("a valid checksum over inconsistent metadata is still an error with th
         CHECK(std::string(e.what()).find("META /clips: cover 85 frames, not frame_count 135") != std::string::npos);
         CHECK(e.where().rfind("db.s2mdb@", 0) == 0);
     }
+}
+
+TEST_CASE("the default database loads and covers all 24 contents and 19 styles of the Bandai data") {
+    const auto path = std::filesystem::path(S2M_FIXTURES_DIR).parent_path().parent_path() / "data" / "default.s2mdb";
+    REQUIRE(std::filesystem::exists(path));
+    const motion_database db = load_database_file(path);
+    std::set<std::string> contents, styles;
+    for (const auto& c : db.clips) contents.insert(c.labels.content), styles.insert(c.labels.style);
+    CHECK(contents.size() == 24);
+    CHECK(styles.size() == 19);
+    CHECK(db.joint_count() == 22);
+    CHECK(db.feature_dimension() == 45);
+    CHECK(db.frame_count() > 60000);
+    CHECK(db.provenance.find("CC BY-NC 4.0") != std::string::npos);
+    for (const auto& c : db.clips) REQUIRE(c.fps() == 30.0);
 }

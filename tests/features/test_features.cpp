@@ -56,7 +56,24 @@ TEST_CASE("the default layout is the paper's: lower body 15, upper body 18, traj
     CHECK(l.horizon() == 30);
     skeleton other;
     other.add_joint("root", -1, vec3d::Zero());
-    CHECK_THROWS_WITH_AS(default_feature_layout(other), "skeleton: no joint named 'Foot_L'", s2m::error);
+    CHECK_THROWS_WITH_AS(default_feature_layout(other), doctest::Contains("no joint for the role 'Foot_L' (tried Foot_L, LeftFoot, LeftAnkle"), s2m::error);
+}
+
+TEST_CASE("joint roles are found under the names of common skeletons") {
+    skeleton cmu;
+    for (const char* n : {"Hips", "LeftAnkle", "LeftToe", "RightAnkle", "RightToe", "Head", "LeftWrist", "lhand", "RightWrist", "rhand"})
+        cmu.add_joint(n, cmu.empty() ? -1 : 0, vec3d::Zero());
+    CHECK(find_joint(cmu, joint_role::foot_left) == cmu.find("LeftAnkle"));
+    CHECK(find_joint(cmu, joint_role::toes_right) == cmu.find("RightToe"));
+    CHECK(find_joint(cmu, joint_role::hand_left) == cmu.find("lhand"));  // preferred over the wrist
+    CHECK(find_joint(cmu, joint_role::hips) == 0);
+    CHECK(default_feature_layout(cmu).dimension() == 45);
+    skeleton mixamo;
+    mixamo.add_joint("mixamorig:Hips", -1, vec3d::Zero());
+    mixamo.add_joint("mixamorig:LeftFoot", 0, vec3d::Zero());
+    CHECK(find_joint(mixamo, joint_role::foot_left) == 1);
+    CHECK(find_joint(mixamo, joint_role::hips) == 0);
+    CHECK_FALSE(find_joint(mixamo, joint_role::head));
 }
 
 TEST_CASE("features are in the character frame: the same walk in any place and direction gives the same features") {
@@ -123,7 +140,7 @@ TEST_CASE("normalizer: z-score per dimension times the group weight, constant di
 
 TEST_CASE("contacts: a still foot on the floor touches it, a lifted or moving one does not") {
     const skeleton s = bandai_like();
-    const auto rule = contact_rule::bandai(s);
+    const auto rule = contact_rule::for_skeleton(s);
     clip c = straight_walk(s, 0.0, 0.0, vec2d(0, 0), 10);
     // Standing: Foot joints at 0.1 m, Toes at 0.04 m.
     for (std::size_t f = 0; f < 10; ++f) c.translations_at(f)[0].y() = 0.9;

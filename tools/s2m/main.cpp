@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
     CLI::App app{"s2m: long, controllable character animation from a story (Story-to-Motion)", "s2m"};
     app.set_version_flag("--version", s2m::version_string);
     app.require_subcommand(1);
-    const std::vector<s2m::cli::registered> commands{s2m::cli::add_info(app), s2m::cli::add_convert(app)};
+    const std::vector<s2m::cli::registered> commands{s2m::cli::add_info(app), s2m::cli::add_convert(app),
+                                                     s2m::cli::add_build_db(app)};
 
     try {
         app.parse(argc, argv);

@@ -13,17 +13,19 @@
 namespace s2m {
 
 struct database_settings {
-    /// The character frame's joint; by default "Hips" if the skeleton has one, else the first root.
-    std::string root_joint = "Hips";
+    /// The character frame's joint; by default the hips (joint_roles.hpp) if found, else the first root.
+    std::optional<std::size_t> root_joint;
     vec3d forward_axis = vec3d::UnitZ();
     /// Features; by default the paper's layout (default_feature_layout) with these weights.
     std::optional<feature_layout> layout;
     float lower_body_weight = 1.0f, upper_body_weight = 1.0f, trajectory_weight = 1.0f;
     feature_normalizer::scaling scaling = feature_normalizer::scaling::per_dimension;
-    /// Contacts; by default the Bandai joint names (contact_rule::bandai).
+    /// Contacts; by default the feet and toes found by role (contact_rule::for_skeleton).
     std::optional<contact_rule> contacts;
-    /// Translations closer than this to the joint's offset count as not animated (meters).
-    double translation_tolerance = 1e-5;
+    /// Translations closer than this to the joint's offset count as not animated, and bone lengths
+    /// that differ by less than this are the same skeleton (meters). 1 mm: 8 of the 174 ds1 takes
+    /// write one LowerLeg_R offset 0.4 mm off the others'.
+    double translation_tolerance = 1e-3;
 };
 
 class database_builder {
@@ -84,14 +86,14 @@ private:
     void start(const bvh::document& take) {
         const skeleton& s = take.skel;
         db_.skel = s;
-        const auto root = s.find(settings_.root_joint);
+        const auto root = settings_.root_joint ? settings_.root_joint : find_joint(s, joint_role::hips);
         db_.root.joint = root ? *root : 0;
         db_.root.forward_axis = settings_.forward_axis;
         db_.layout = settings_.layout ? *settings_.layout
                                       : default_feature_layout(s, settings_.lower_body_weight,
                                                                settings_.upper_body_weight, settings_.trajectory_weight);
         db_.scaling = settings_.scaling;
-        db_.contacts_rule = settings_.contacts ? *settings_.contacts : contact_rule::bandai(s);
+        db_.contacts_rule = settings_.contacts ? *settings_.contacts : contact_rule::for_skeleton(s);
         // Animated translations: every root, and every joint whose translation leaves its offset in
         // the first take. Later takes must not animate other joints.
         for (std::size_t j = 0; j < s.size(); ++j) {

@@ -80,8 +80,8 @@ inline quatf decode_rotation(std::uint64_t word) noexcept {
         sum += v * v;
         shift -= 15;
     }
-    c[big] = std::sqrt(std::max(0.0f, 1.0f - sum));
-    return quatf(c[3], c[0], c[1], c[2]).normalized();
+    c[big] = std::sqrt(std::max(0.0f, 1.0f - sum));  // unit by construction
+    return quatf(c[3], c[0], c[1], c[2]);
 }
 
 inline void put_u32(std::string& out, std::uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); }

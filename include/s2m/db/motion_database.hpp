@@ -1,5 +1,5 @@
 // The motion database: clips of one skeleton, their frames concatenated, with per-frame contacts
-// and matching features (raw and normalised). Runtime data is float; building and FK use double.
+// and normalised matching features. Runtime data is float; building and FK use double.
 //
 // Terms: a clip is a database take; frames are numbered globally across clips (clip c covers
 // [clips[c].first_frame, first_frame + frame_count)).
@@ -45,8 +45,7 @@ struct motion_database {
 
     feature_layout layout;
     feature_normalizer::scaling scaling = feature_normalizer::scaling::per_dimension;
-    std::vector<float> features;         // frame_count() * layout.dimension(), raw
-    feature_normalizer normalizer;
+    feature_normalizer normalizer;       // raw = normalized / scale + mean
     std::vector<float> normalized;       // frame_count() * layout.dimension()
 
     std::string provenance;              // how it was built and under which license (free text)
@@ -98,24 +97,27 @@ struct motion_database {
     }
 
     /// Recomputes what is derived from the motion: contacts and raw features (per clip, from its
-    /// kinematics), the normaliser (fitted on all frames) and the normalised features.
+    /// kinematics), the normaliser (fitted on all frames) and the normalised features. The raw
+    /// features are computed into `normalized` and normalised in place: no second copy.
     void compute_derived() {
-        const std::size_t n = frame_count(), d = feature_dimension();
+        const std::size_t n = frame_count(), d = feature_dimension(), nj = joint_count();
         contacts.assign(n, 0);
-        features.assign(n * d, 0.0f);
+        normalized.assign(n * d, 0.0f);
         clip_kinematics k;
         const layout_extractor extract{&layout};
+        pose<double> p(nj);
         for (std::size_t c = 0; c < clips.size(); ++c) {
-            k.compute(skel, clip_motion(c), root);
             const std::uint32_t f0 = clips[c].first_frame;
+            k.compute(skel, clips[c].frame_count, clips[c].frame_time, root, [&](std::size_t f) {
+                pose_at(f0 + f, p);
+                return pose_view<double>(p);
+            });
             detect_contacts(k, contacts_rule, std::span(contacts).subspan(f0, clips[c].frame_count));
             for (std::uint32_t f = 0; f < clips[c].frame_count; ++f)
-                extract.extract(k, f, std::span(features).subspan((f0 + f) * d, d));
+                extract.extract(k, f, std::span(normalized).subspan((f0 + f) * d, d));
         }
-        normalizer.fit(features, layout, scaling);
-        normalized.resize(features.size());
-        for (std::size_t f = 0; f < n; ++f)
-            normalizer.apply(std::span<const float>(features).subspan(f * d, d), std::span(normalized).subspan(f * d, d));
+        normalizer.fit(normalized, layout, scaling);
+        for (std::size_t f = 0; f < n; ++f) normalizer.apply_in_place(std::span(normalized).subspan(f * d, d));
     }
 };
 

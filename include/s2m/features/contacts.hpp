@@ -6,6 +6,7 @@
 #pragma once
 
 #include <s2m/core/skeleton.hpp>
+#include <s2m/features/joint_roles.hpp>
 #include <s2m/features/kinematics.hpp>
 
 #include <array>
@@ -19,9 +20,11 @@ struct contact_rule {
     std::array<double, 4> max_height{0.15, 0.08, 0.15, 0.08};  // meters above the floor
     double max_speed = 0.4;                                 // m/s
 
-    static contact_rule bandai(const skeleton& s) {
+    /// The feet and toes found by role (joint_roles.hpp), with the default thresholds.
+    static contact_rule for_skeleton(const skeleton& s) {
         contact_rule r;
-        r.joints = {s.index_of("Foot_L"), s.index_of("Toes_L"), s.index_of("Foot_R"), s.index_of("Toes_R")};
+        r.joints = {joint_for(s, joint_role::foot_left), joint_for(s, joint_role::toes_left),
+                    joint_for(s, joint_role::foot_right), joint_for(s, joint_role::toes_right)};
         return r;
     }
 };

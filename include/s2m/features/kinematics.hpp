@@ -38,9 +38,15 @@ struct clip_kinematics {
     }
 
     void compute(const skeleton& s, const clip& c, const character_root& root) {
-        joint_count = c.joint_count;
-        frame_count = c.frame_count();
-        frame_time = c.frame_time;
+        compute(s, c.frame_count(), c.frame_time, root, [&](std::size_t f) { return c.frame(f); });
+    }
+
+    /// From any source of poses: `pose_of(f)` returns a pose_view<double> of frame f.
+    template <class PoseOf>
+    void compute(const skeleton& s, std::size_t n_frames, double dt, const character_root& root, PoseOf&& pose_of) {
+        joint_count = s.size();
+        frame_count = n_frames;
+        frame_time = dt;
         positions.resize(frame_count * joint_count);
         rotations.resize(frame_count * joint_count);
         frames.resize(frame_count);
@@ -48,7 +54,7 @@ struct clip_kinematics {
         for (std::size_t f = 0; f < frame_count; ++f) {
             auto r = std::span(rotations).subspan(f * joint_count, joint_count);
             auto p = std::span(positions).subspan(f * joint_count, joint_count);
-            forward_kinematics<double>(s, c.frame(f), r, p);
+            forward_kinematics<double>(s, pose_of(f), r, p);
             frames[f] = make_character_frame<double>(p[root.joint], r[root.joint], root.forward_axis, facing);
             facing = frames[f].facing;
         }

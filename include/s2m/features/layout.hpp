@@ -12,6 +12,7 @@
 
 #include <s2m/core/error.hpp>
 #include <s2m/core/skeleton.hpp>
+#include <s2m/features/joint_roles.hpp>
 #include <s2m/features/kinematics.hpp>
 
 #include <algorithm>
@@ -85,22 +86,23 @@ struct feature_layout {
     friend bool operator==(const feature_layout&, const feature_layout&) = default;
 };
 
-/// The paper's layout on a skeleton with the Bandai joint names (Foot_L, Foot_R, Hips, Head,
-/// Hand_L, Hand_R); a missing joint is an error naming it.
+/// The paper's layout. Joints are found by role (joint_roles.hpp: Foot_L, LeftFoot, LeftAnkle, ...);
+/// a skeleton without one is an error naming the role.
 inline feature_layout default_feature_layout(const skeleton& s, float lower = 1.0f, float upper = 1.0f,
                                              float trajectory = 1.0f) {
-    auto j = [&](const char* name) { return std::uint32_t(s.index_of(name)); };
+    auto j = [&](joint_role r) { return std::uint32_t(joint_for(s, r)); };
+    using R = joint_role;
     using k = feature_term_kind;
     feature_layout l;
     l.groups.push_back({"lower_body",
-                        {{k::joint_position, j("Foot_L")}, {k::joint_position, j("Foot_R")},
-                         {k::joint_velocity, j("Foot_L")}, {k::joint_velocity, j("Foot_R")},
-                         {k::joint_velocity, j("Hips")}},
+                        {{k::joint_position, j(R::foot_left)}, {k::joint_position, j(R::foot_right)},
+                         {k::joint_velocity, j(R::foot_left)}, {k::joint_velocity, j(R::foot_right)},
+                         {k::joint_velocity, j(R::hips)}},
                         lower});
     l.groups.push_back({"upper_body",
-                        {{k::joint_position, j("Head")}, {k::joint_position, j("Hand_L")},
-                         {k::joint_position, j("Hand_R")}, {k::joint_velocity, j("Head")},
-                         {k::joint_velocity, j("Hand_L")}, {k::joint_velocity, j("Hand_R")}},
+                        {{k::joint_position, j(R::head)}, {k::joint_position, j(R::hand_left)},
+                         {k::joint_position, j(R::hand_right)}, {k::joint_velocity, j(R::head)},
+                         {k::joint_velocity, j(R::hand_left)}, {k::joint_velocity, j(R::hand_right)}},
                         upper});
     feature_group traj{"trajectory", {}, trajectory};
     for (std::uint32_t ahead : {10u, 20u, 30u}) traj.terms.push_back({k::future_position, ahead});

@@ -24,14 +24,27 @@ constexpr std::size_t padded_dim(std::size_t d) noexcept { return (d + lanes - 1
 
 #if defined(__GNUC__) || defined(__clang__)
 typedef float f8 __attribute__((vector_size(32)));
-typedef std::uint32_t u8 __attribute__((vector_size(32)));
 
 typedef std::int32_t i8 __attribute__((vector_size(32)));
 
 inline void load(f8& v, const float* p) noexcept { std::memcpy(&v, p, sizeof v); }
 inline void zero(f8& v) noexcept { v = f8{}; }
-inline void broadcast(f8& v, float x) noexcept { v = f8{} + x; }
+inline void broadcast(f8& v, float x) noexcept { v = f8{x, x, x, x, x, x, x, x}; }
 inline float lane(const f8& v, int i) noexcept { return v[i]; }
+/// v = base + codes * scale, for 8 byte codes.
+inline void dequantize(f8& v, const std::uint8_t* codes, float base, float scale) noexcept {
+#if defined(__AVX2__)
+    // GCC scalarises the byte -> float conversion of vector extensions; the intrinsics do not.
+    const __m256 f = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(codes))));
+    std::memcpy(&v, &f, sizeof v);
+    v = v * scale + base;
+#else
+    typedef std::uint8_t b8 __attribute__((vector_size(8)));
+    b8 c;
+    std::memcpy(&c, codes, sizeof c);
+    v = __builtin_convertvector(__builtin_convertvector(c, i8), f8) * scale + base;
+#endif
+}
 /// Whether any lane is <= limit (a lane still in the running).
 inline bool any_le(const f8& v, float limit) noexcept {
 #if defined(__AVX__)
@@ -55,18 +68,11 @@ inline void add_weighted_sq_diff(f8& acc, const f8& a, const f8& b, const f8& w)
     const f8 d = a - b;
     acc += w * (d * d);
 }
-/// acc += gap^2, gap = how far q lies outside [lo, hi] (0 inside). max(x, 0) = (x + |x|) / 2 is exact and
-/// needs no vector max, which GCC's extensions lack.
+/// acc += gap^2, gap = how far q lies outside [lo, hi] (0 inside).
 inline void add_sq_gap(f8& acc, const f8& lo, const f8& hi, const f8& q) noexcept {
-    f8 below = lo - q, above = q - hi, abs_below, abs_above;
-    u8 bits;
-    std::memcpy(&bits, &below, sizeof bits);
-    bits &= 0x7fffffffu;
-    std::memcpy(&abs_below, &bits, sizeof bits);
-    std::memcpy(&bits, &above, sizeof bits);
-    bits &= 0x7fffffffu;
-    std::memcpy(&abs_above, &bits, sizeof bits);
-    const f8 gap = ((below + abs_below) + (above + abs_above)) * 0.5f;
+    const f8 below = lo - q, above = q - hi;
+    f8 gap = below > above ? below : above;
+    gap = gap > 0.0f ? gap : f8{};
     acc += gap * gap;
 }
 #else
@@ -79,6 +85,9 @@ inline void broadcast(f8& v, float x) noexcept {
     for (auto& e : v.v) e = x;
 }
 inline float lane(const f8& v, int i) noexcept { return v.v[i]; }
+inline void dequantize(f8& v, const std::uint8_t* codes, float base, float scale) noexcept {
+    for (std::size_t i = 0; i < lanes; ++i) v.v[i] = static_cast<float>(codes[i]) * scale + base;
+}
 inline bool any_le(const f8& v, float limit) noexcept {
     bool any = false;
     for (float e : v.v) any |= e <= limit;
@@ -104,6 +113,18 @@ inline void add_sq_gap(f8& acc, const f8& lo, const f8& hi, const f8& q) noexcep
     }
 }
 #endif
+
+/// Asks for the cache lines of [p, p + bytes) ahead of use: a search knows which boxes and runs it
+/// will read next, and overlapping their memory latency is much of its speed.
+inline void prefetch(const void* p, std::size_t bytes) noexcept {
+#if defined(__GNUC__) || defined(__clang__)
+    const char* c = static_cast<const char*>(p);
+    for (std::size_t off = 0; off < bytes; off += 64) __builtin_prefetch(c + off);
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
 
 /// The lanes' sum, always in this order.
 inline float hsum(const f8& v) noexcept {
