@@ -3,8 +3,10 @@ function(s2m_add_benchmark name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE s2m::s2m benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE S2M_UNPACK_DIR="${CMAKE_BINARY_DIR}/data"
-                                             S2M_SHARED_DIR="${S2M_SHARED_DIR}")
+                                             S2M_SHARED_DIR="${S2M_SHARED_DIR}"
+                                             S2M_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   s2m_set_warnings(${name})
 endfunction()
 
 s2m_add_benchmark(bench_bvh)
+s2m_add_benchmark(bench_db)

@@ -70,9 +70,17 @@ inline point_set uniform_points(std::size_t n, std::size_t dim, std::uint64_t se
 
 namespace detail {
 
-inline constexpr std::size_t latent_dim = 8;
-inline constexpr std::size_t contents = 24, styles = 19;
+// Latent channels per body part, as a skeleton has them: a joint moves with its own limb (and the
+// spine or root), so a gesture moves a few feature dimensions and leaves the others still. That
+// sparsity is what makes axis-aligned boxes over runs of frames tight on real features.
+inline constexpr std::size_t latent_dim = 16;
+enum part : std::size_t { leg_l, leg_r, spine, arm_l, arm_r, root, parts };
+inline constexpr std::size_t part_begin[parts + 1] = {0, 3, 6, 8, 11, 14, 16};
+inline constexpr std::size_t contents = 12, styles = 8;   // like ds2: ~30 takes of each pair
 inline constexpr double fps = 30.0;
+/// The parts that move each of the 6 feature joints: feet, hips, head, hands.
+inline constexpr std::size_t joint_parts[6][2] = {{leg_l, root}, {leg_r, root}, {root, spine},
+                                                  {spine, spine}, {arm_l, spine}, {arm_r, spine}};
 
 struct motion_model {
     struct content {
@@ -80,6 +88,7 @@ struct motion_model {
         double freq;                                   // Hz
         double amp[latent_dim][3], phase[latent_dim][3];   // three harmonics per latent channel
         double speed, turn;                            // m/s, rad/s
+        double wobble;                                 // rad: the hips sway with the gait
     };
     struct style {
         double amp[latent_dim], offset[latent_dim], freq, speed;
@@ -94,12 +103,19 @@ struct motion_model {
         rng r(seed);
         for (auto& k : c) {
             k.periodic = r.uniform() < 0.7;
-            k.freq = r.uniform(0.6, 1.8);
-            for (std::size_t l = 0; l < latent_dim; ++l)
-                for (int h = 0; h < 3; ++h) {
-                    k.amp[l][h] = r.normal() / (h + 1);
-                    k.phase[l][h] = r.uniform(0.0, 2.0 * std::numbers::pi);
-                }
+            k.freq = r.uniform(0.45, 1.0);
+            k.wobble = r.uniform(0.05, 0.25);
+            // Gaits move every part; a gesture one or two, the rest barely.
+            double activity[parts];
+            for (auto& a : activity) a = k.periodic ? r.uniform(0.5, 1.0) : 0.08;
+            if (!k.periodic)
+                for (int g = 0; g < 2; ++g) activity[r.below(parts)] = 1.0;
+            for (std::size_t p = 0; p < parts; ++p)
+                for (std::size_t l = part_begin[p]; l < part_begin[p + 1]; ++l)
+                    for (int h = 0; h < 3; ++h) {
+                        k.amp[l][h] = activity[p] * r.normal() / ((h + 1) * std::sqrt(h + 1.0));
+                        k.phase[l][h] = r.uniform(0.0, 2.0 * std::numbers::pi);
+                    }
             const bool locomotion = r.uniform() < 0.6;
             k.speed = locomotion ? r.uniform(0.5, 3.5) : r.uniform(0.0, 0.2);
             k.turn = locomotion && r.uniform() < 0.3 ? r.uniform(-1.0, 1.0) : 0.0;
@@ -109,14 +125,18 @@ struct motion_model {
                 k.amp[l] = r.uniform(0.6, 1.4);
                 k.offset[l] = 0.3 * r.normal();
             }
-            k.freq = r.uniform(0.8, 1.25);
+            k.freq = r.uniform(0.85, 1.2);
             k.speed = r.uniform(0.7, 1.3);
         }
         for (std::size_t j = 0; j < 18; ++j) {
             base[j] = r.normal();
             for (std::size_t l = 0; l < latent_dim; ++l) {
-                a[j][l] = 0.3 * r.normal();
-                b[j][l] = 0.15 * r.normal();
+                const auto* jp = joint_parts[j / 3];
+                const bool own = (l >= part_begin[jp[0]] && l < part_begin[jp[0] + 1]);
+                const bool carried = (l >= part_begin[jp[1]] && l < part_begin[jp[1] + 1]);
+                const double scale = own ? 1.0 : carried ? 0.4 : 0.0;
+                a[j][l] = 0.3 * scale * r.normal();
+                b[j][l] = 0.15 * scale * r.normal();
             }
         }
         learned_a.resize(extra * latent_dim);
@@ -170,7 +190,8 @@ inline void append_clip(const motion_model& m, rng& r, std::size_t frames, std::
             z[f * latent_dim + l] = st.amp[l] * jitter[l] * v + st.offset[l] + 0.15 * drift(l, t);
         }
         speed[f] = std::max(0.0, k.speed * st.speed * (1.0 + 0.1 * drift(latent_dim, t)));
-        heading[f] = h;
+        // The facing sways with the gait (as the hips do), so the trajectory features move every frame.
+        heading[f] = h + (k.periodic ? k.wobble * std::sin(2.0 * std::numbers::pi * freq * t + k.phase[0][0]) : 0.0);
         h += (k.turn + 0.3 * drift(latent_dim + 1, t)) * dt;
     }
     auto joint = [&](std::size_t f, std::size_t j) {
