@@ -240,34 +240,25 @@ private:
         std::uint16_t rotation_index[3]{};
     };
 
+    /// The value after a `key:` token, which may also be glued to it ("Frames:1901"). `tok` is the
+    /// token that should start with the key; `header` names the whole header in messages.
+    std::string_view value_after(std::string_view tok, std::string_view key, std::string_view header,
+                                 std::string_view value_name) {
+        if (iequals(tok, key)) return expect_token(value_name);
+        if (tok.size() > key.size() && iequals(tok.substr(0, key.size()), key)) return tok.substr(key.size());
+        fail("expected '" + std::string(header) + "', found " + quoted(tok));
+    }
+
     void read_motion() {
-        // Frames: N
-        std::string_view t = expect_token("'Frames:'");
-        std::string_view count_tok;
-        if (iequals(t, "Frames:")) {
-            count_tok = expect_token("a frame count");
-        } else if (t.size() > 7 && iequals(t.substr(0, 7), "Frames:")) {
-            count_tok = t.substr(7);
-        } else {
-            fail("expected 'Frames:', found " + quoted(t));
-        }
+        const std::string_view count_tok = value_after(expect_token("'Frames:'"), "Frames:", "Frames:", "a frame count");
         long long frames = 0;
         if (!s2m::detail::parse_integer(count_tok, frames)) fail("expected a frame count, found " + quoted(count_tok));
         if (frames < 0) fail("frame count must not be negative, found " + std::to_string(frames));
         if (std::size_t(frames) > opt_.max_frames) fail("more than " + std::to_string(opt_.max_frames) + " frames");
 
-        // Frame Time: t
-        t = expect_token("'Frame Time:'");
-        if (!iequals(t, "Frame")) fail("expected 'Frame Time:', found " + quoted(t));
-        t = expect_token("'Time:'");
-        std::string_view time_tok;
-        if (iequals(t, "Time:")) {
-            time_tok = expect_token("a frame time");
-        } else if (t.size() > 5 && iequals(t.substr(0, 5), "Time:")) {
-            time_tok = t.substr(5);
-        } else {
-            fail("expected 'Frame Time:', found " + quoted(t));
-        }
+        const std::string_view frame_tok = expect_token("'Frame Time:'");
+        if (!iequals(frame_tok, "Frame")) fail("expected 'Frame Time:', found " + quoted(frame_tok));
+        const std::string_view time_tok = value_after(expect_token("'Time:'"), "Time:", "Frame Time:", "a frame time");
         double frame_time = 0;
         if (!s2m::detail::parse_double(time_tok, frame_time)) fail("expected a frame time, found " + quoted(time_tok));
         if (!(frame_time > 0)) fail("frame time must be positive, found " + s2m::detail::printable(time_tok));
