@@ -1,6 +1,7 @@
 #include <s2m/db/bandai_labels.hpp>
 #include <s2m/db/database_builder.hpp>
 #include <s2m/db/database_file.hpp>
+#include <s2m/db/frame_filter.hpp>
 #include <s2m/io/bvh.hpp>
 
 #include "../test_util.hpp"
@@ -207,4 +208,25 @@ TEST_CASE("the default database loads and covers all 24 contents and 19 styles o
     CHECK(db.frame_count() > 60000);
     CHECK(db.provenance.find("CC BY-NC 4.0") != std::string::npos);
     for (const auto& c : db.clips) REQUIRE(c.fps() == 30.0);
+}
+
+TEST_CASE("frame_filter excludes clip ends and a window around the current frame") {
+    const motion_database db = small_database();  // clips of 40, 45, 50 frames
+    frame_filter f(db, 10);
+    CHECK_FALSE(f(0));
+    CHECK_FALSE(f(29));
+    CHECK(f(30));
+    CHECK(f(39));
+    CHECK_FALSE(f(40));
+    CHECK(f(84));
+    CHECK(f(134));
+    CHECK(f.excluded_count() == 30);
+    f.set_current(60, 3);
+    CHECK(f(57));
+    CHECK(f(63));
+    CHECK_FALSE(f(56));
+    CHECK_FALSE(f(64));
+    f.clear_current();
+    CHECK_FALSE(f(60));
+    CHECK(frame_filter(db).excluded_count() == 90);  // the default layout looks 30 frames ahead
 }
