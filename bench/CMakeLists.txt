@@ -10,3 +10,4 @@ endfunction()
 
 s2m_add_benchmark(bench_bvh)
 s2m_add_benchmark(bench_db)
+s2m_add_benchmark(bench_path)
