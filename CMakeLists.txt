@@ -10,6 +10,8 @@ option(S2M_BUILD_TOOLS "Build the s2m command-line program (tools/s2m)" ${PROJEC
 option(S2M_BUILD_BENCH "Build the Google Benchmark executables (bench/)" OFF)
 option(S2M_BUILD_FUZZ "Build the libFuzzer targets (tests/fuzz, clang only)" OFF)
 option(S2M_BUILD_WASM "Build the embind module (wasm/, Emscripten only)" ${EMSCRIPTEN})
+option(S2M_NATIVE_ARCH "Compile everything for this machine's CPU (-march=native: AVX on x86); the
+  default is the compiler's portable baseline (SSE2 on x86-64)" OFF)
 set(S2M_SANITIZE "" CACHE STRING "Sanitizers for tests and tools, e.g. address,undefined")
 set(S2M_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "The shared data folder (paper, spec, Bandai and CMU takes); real-data tests skip when absent")
@@ -26,6 +28,9 @@ list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(S2MDependencies)   # find_package of Eigen3, FastFloat (+ nlohmann_json, doctest, ... when needed)
 include(S2MWarnings)       # s2m_set_warnings(target)
 include(S2MEmscripten)     # -fexceptions -msimd128 for Emscripten builds (no-op otherwise)
+if(S2M_NATIVE_ARCH AND NOT EMSCRIPTEN)
+  add_compile_options(-march=native)
+endif()
 
 # ---------------------------------------------------------------------------------------------
 # The header-only library: s2m::s2m

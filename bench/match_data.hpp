@@ -107,7 +107,7 @@ struct motion_model {
             k.wobble = r.uniform(0.05, 0.25);
             // Gaits move every part; a gesture one or two, the rest barely.
             double activity[parts];
-            for (auto& a : activity) a = k.periodic ? r.uniform(0.5, 1.0) : 0.08;
+            for (auto& level : activity) level = k.periodic ? r.uniform(0.5, 1.0) : 0.08;
             if (!k.periodic)
                 for (int g = 0; g < 2; ++g) activity[r.below(parts)] = 1.0;
             for (std::size_t p = 0; p < parts; ++p)

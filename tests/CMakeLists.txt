@@ -41,6 +41,8 @@ s2m_add_test_suite(test_path SOURCES path/test_curve.cpp path/test_planner.cpp)
 
 s2m_add_test_suite(test_db SOURCES db/test_database.cpp)
 
+s2m_add_test_suite(test_match SOURCES match/test_brute_force.cpp match/test_indices.cpp match/test_match_database.cpp)
+
 # Real motion capture: the Bandai archives are unpacked into the build tree once (ctest fixtures),
 # then every take is read. Skips cleanly when ../shared is not there.
 foreach(n 1 2)
@@ -51,6 +53,7 @@ foreach(n 1 2)
   set_tests_properties(unpack_ds${n} PROPERTIES FIXTURES_SETUP "ds${n};realdata" TIMEOUT 600)
 endforeach()
 s2m_add_test_suite(test_realdata SOURCES io/test_bvh_realdata.cpp db/test_database_realdata.cpp
+  match/test_match_realdata.cpp
   PROPERTIES FIXTURES_REQUIRED realdata TIMEOUT 900 LABELS realdata)
 
 if(TARGET s2m_cli AND NOT EMSCRIPTEN)

@@ -76,6 +76,14 @@ public:
         if (floats_.size() < n) floats_.resize(n);
         return {floats_.data(), n};
     }
+    std::span<double> scratch_doubles(std::size_t n) {
+        if (doubles_.size() < n) doubles_.resize(n);
+        return {doubles_.data(), n};
+    }
+    std::span<std::uint64_t> scratch_keys(std::size_t n) {
+        if (keys_.size() < n) keys_.resize(n);
+        return {keys_.data(), n};
+    }
     std::span<std::uint32_t> scratch_indices(std::size_t n) {
         if (indices_.size() < n) indices_.resize(n);
         return {indices_.data(), n};
@@ -86,7 +94,9 @@ private:
     std::size_t k_ = 0, n_ = 0;
     float worst_ = std::numeric_limits<float>::infinity();
     std::vector<float> floats_;
+    std::vector<double> doubles_;
     std::vector<std::uint32_t> indices_;
+    std::vector<std::uint64_t> keys_;
 };
 
 }  // namespace s2m::match

@@ -22,14 +22,21 @@ namespace s2m::match::detail {
 
 struct principal_frame {
     std::size_t dim = 0;
-    std::vector<double> mean;        // per input dimension
-    std::vector<double> transform;   // dim x dim, row a = output axis a
+    bool rotated = false;
+    std::vector<double> mean;        // per input dimension (rotated only)
+    std::vector<double> transform;   // dim x dim, row a = output axis a (rotated only)
+    std::vector<std::size_t> order;  // not rotated: output axis a is input dimension order[a]...
+    std::vector<double> scale;       // ...times scale[a] = sqrt(w)
     std::vector<double> variance;    // per output axis, decreasing
 
     /// Transforms one point (`dim` floats) into `out` (`dim` floats). Points and queries go through
     /// this same function, so equal inputs give bitwise equal outputs. Four partial sums in a fixed
     /// order: without them the compiler may not vectorise a double reduction.
     void apply(const float* x, float* out) const noexcept {
+        if (!rotated) {   // one rounding of sqrt(w) x
+            for (std::size_t a = 0; a < dim; ++a) out[a] = static_cast<float>(scale[a] * x[order[a]]);
+            return;
+        }
         for (std::size_t a = 0; a < dim; ++a) {
             const double* t = transform.data() + a * dim;
             double s[4] = {0.0, 0.0, 0.0, 0.0};
@@ -44,8 +51,8 @@ struct principal_frame {
 };
 
 /// The principal frame of `points` under per-dimension weights `w`. With `rotate` false, the frame
-/// only scales by sqrt(w) and orders the dimensions by decreasing weighted variance: no mixing, and
-/// no centring, so each output is one rounding of sqrt(w_d) x_d.
+/// only scales by sqrt(w) and orders the dimensions by decreasing weighted variance: no mixing and no
+/// centring, so each output is one rounding of sqrt(w_d) x_d (and the eigen-decomposition is skipped).
 template <point_source Points>
 principal_frame principal_axes(const Points& points, std::span<const float> w, bool rotate) {
     const std::size_t n = points.size(), dim = points.dim();
@@ -59,32 +66,36 @@ principal_frame principal_axes(const Points& points, std::span<const float> w, b
     for (std::size_t i = 0; i < n; ++i)
         for (std::size_t d = 0; d < dim; ++d) mean[static_cast<Eigen::Index>(d)] += static_cast<double>(points.coord(i, d));
     if (n) mean /= static_cast<double>(n);
-    // Weighted, centred scatter, in blocks of rows so it runs as a matrix product.
-    Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(D, D);
-    constexpr std::size_t block = 512;
-    Eigen::MatrixXd rows(D, static_cast<Eigen::Index>(block));
-    for (std::size_t b = 0; b < n; b += block) {
-        const std::size_t m = std::min(block, n - b);
-        for (std::size_t j = 0; j < m; ++j)
-            for (std::size_t d = 0; d < dim; ++d)
-                rows(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(j)) =
-                    sw[d] * (static_cast<double>(points.coord(b + j, d)) - mean[static_cast<Eigen::Index>(d)]);
-        scatter.selfadjointView<Eigen::Lower>().rankUpdate(rows.leftCols(static_cast<Eigen::Index>(m)));
-    }
-    scatter = scatter.selfadjointView<Eigen::Lower>();
-    if (n) scatter /= static_cast<double>(n);
-
     Eigen::MatrixXd basis = Eigen::MatrixXd::Identity(D, D);   // columns: output axes
-    Eigen::VectorXd variance = scatter.diagonal();
-    if (rotate) {
+    Eigen::VectorXd variance = Eigen::VectorXd::Zero(D);
+    auto centred = [&](std::size_t i, std::size_t d) {
+        return sw[d] * (static_cast<double>(points.coord(i, d)) - mean[static_cast<Eigen::Index>(d)]);
+    };
+    if (!rotate) {   // only the per-dimension variances
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t d = 0; d < dim; ++d) variance[static_cast<Eigen::Index>(d)] += centred(i, d) * centred(i, d);
+        if (n) variance /= static_cast<double>(n);
+    } else {
+        // The weighted, centred scatter, in blocks of rows so that it runs as a matrix product.
+        Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(D, D);
+        constexpr std::size_t block = 512;
+        Eigen::MatrixXd rows(D, static_cast<Eigen::Index>(block));
+        for (std::size_t b = 0; b < n; b += block) {
+            const std::size_t m = std::min(block, n - b);
+            for (std::size_t j = 0; j < m; ++j)
+                for (std::size_t d = 0; d < dim; ++d)
+                    rows(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(j)) = centred(b + j, d);
+            scatter.selfadjointView<Eigen::Lower>().rankUpdate(rows.leftCols(static_cast<Eigen::Index>(m)));
+        }
+        scatter = scatter.selfadjointView<Eigen::Lower>();
+        if (n) scatter /= static_cast<double>(n);
+        variance = scatter.diagonal();
         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scatter);
         if (eig.info() == Eigen::Success) {
             basis = eig.eigenvectors();
             variance = eig.eigenvalues();
         }   // else keep the identity: still exact, only slower
         f.mean.assign(mean.data(), mean.data() + D);
-    } else {
-        f.mean.assign(dim, 0.0);
     }
     // Largest variance first (Eigen sorts eigenvalues increasingly; the diagonal is unsorted).
     std::vector<std::size_t> order(dim);
@@ -92,11 +103,18 @@ principal_frame principal_axes(const Points& points, std::span<const float> w, b
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
         return variance[static_cast<Eigen::Index>(a)] > variance[static_cast<Eigen::Index>(b)];
     });
-    f.transform.assign(dim * dim, 0.0);
+    f.rotated = rotate;
     f.variance.resize(dim);
+    for (std::size_t a = 0; a < dim; ++a) f.variance[a] = std::max(0.0, variance[static_cast<Eigen::Index>(order[a])]);
+    if (!rotate) {
+        f.order = order;
+        f.scale.resize(dim);
+        for (std::size_t a = 0; a < dim; ++a) f.scale[a] = sw[order[a]];
+        return f;
+    }
+    f.transform.assign(dim * dim, 0.0);
     for (std::size_t a = 0; a < dim; ++a) {
         const auto col = static_cast<Eigen::Index>(order[a]);
-        f.variance[a] = std::max(0.0, variance[col]);
         for (std::size_t d = 0; d < dim; ++d)
             f.transform[a * dim + d] = basis(static_cast<Eigen::Index>(d), col) * sw[d];
     }
