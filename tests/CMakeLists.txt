@@ -33,11 +33,13 @@ s2m_add_test_suite(test_core SOURCES
   core/test_forward_kinematics.cpp core/test_character_frame.cpp)
 
 s2m_add_test_suite(test_io SOURCES
-  io/test_bvh_reader.cpp io/test_bvh_writer.cpp io/test_bvh_malformed.cpp io/test_numbers.cpp io/test_scene.cpp)
+  io/test_bvh_reader.cpp io/test_bvh_writer.cpp io/test_bvh_malformed.cpp io/test_numbers.cpp io/test_scene.cpp io/test_schedule.cpp)
 
 s2m_add_test_suite(test_features SOURCES features/test_features.cpp)
 
 s2m_add_test_suite(test_path SOURCES path/test_curve.cpp path/test_planner.cpp)
+
+s2m_add_test_suite(test_schedule SOURCES schedule/test_timeline.cpp)
 
 s2m_add_test_suite(test_db SOURCES db/test_database.cpp)
 
