@@ -45,6 +45,8 @@ s2m_add_test_suite(test_db SOURCES db/test_database.cpp)
 
 s2m_add_test_suite(test_match SOURCES match/test_brute_force.cpp match/test_indices.cpp match/test_match_database.cpp)
 
+s2m_add_test_suite(test_text SOURCES text/test_lexicon.cpp)
+
 # Real motion capture: the Bandai archives are unpacked into the build tree once (ctest fixtures),
 # then every take is read. Skips cleanly when ../shared is not there.
 foreach(n 1 2)
