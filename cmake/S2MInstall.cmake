@@ -16,3 +16,6 @@ install(FILES ${PROJECT_BINARY_DIR}/story2motionConfig.cmake
 if(TARGET s2m_cli)
   install(TARGETS s2m_cli RUNTIME)
 endif()
+# The built-in data the program and the web demo use (see data/README.md for licenses).
+install(FILES data/default.s2mdb data/lexicon.s2mlex data/default_scene.json data/README.md
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/story2motion)

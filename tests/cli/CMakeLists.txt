@@ -18,3 +18,9 @@ foreach(t path_default path_scene path_usage path_malformed)
   add_test(NAME cli_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/path_tests.sh ${t} ${S2M_BIN} ${CLI_WORK}/${t}
            ${PROJECT_SOURCE_DIR}/tests/fixtures)
 endforeach()
+
+# s2m plan: the default story's schedule on the default scene with the default database; errors.
+foreach(t plan_default_story plan_errors)
+  add_test(NAME cli_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plan_tests.sh ${t} ${S2M_BIN} ${CLI_WORK}/${t}
+           ${PROJECT_SOURCE_DIR}/tests/fixtures)
+endforeach()

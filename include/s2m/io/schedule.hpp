@@ -29,19 +29,19 @@ struct schedule_action {
     std::string sentence;            ///< where it came from in the story; may be empty
 };
 
-struct schedule {
+struct action_schedule {
     std::vector<schedule_action> actions;
 };
 
 /// Parses and validates a schedule; `file` names it in errors.
-inline schedule parse_schedule(std::string_view text, std::string_view file = "schedule.json") {
+inline action_schedule parse_schedule(std::string_view text, std::string_view file = "schedule.json") {
     using nlohmann::json;
     const json j = detail::parse_json(text, file);
     const detail::json_reader r{file};
     r.object(j, "");
     const json& actions = r.required(j, "", "actions");
     if (!actions.is_array()) r.fail("/actions", "must be an array");
-    schedule s;
+    action_schedule s;
     for (std::size_t i = 0; i < actions.size(); ++i) {
         const std::string ptr = "/actions/" + std::to_string(i);
         const json& a = r.object(actions[i], ptr);
@@ -65,12 +65,12 @@ inline schedule parse_schedule(std::string_view text, std::string_view file = "s
     return s;
 }
 
-inline schedule read_schedule_file(const std::filesystem::path& file) {
+inline action_schedule read_schedule_file(const std::filesystem::path& file) {
     return parse_schedule(io::read_file(file), file.string());
 }
 
 /// The schedule as JSON (the spec's fields in its order; `sentence` when known).
-inline nlohmann::ordered_json to_json(const schedule& s) {
+inline nlohmann::ordered_json to_json(const action_schedule& s) {
     nlohmann::ordered_json out;
     out["actions"] = nlohmann::ordered_json::array();
     for (const auto& a : s.actions) {

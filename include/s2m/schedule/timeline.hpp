@@ -158,11 +158,11 @@ inline timeline plan_timeline(std::span<const planned_action> actions, const pat
     tl.start_ = start;
     tl.start_facing_ = path::norm(facing) > 0 ? path::normalized(facing) : path::vec2{0, 1};
     path::planner::workspace ws;
-    path::vec2 pos = start, face = tl.start_facing_;
-    if (const auto free = planner.nearest_free(pos); free && *free != pos) {
-        tl.warnings_.push_back(detail::cat("the start ", detail::point(pos),
+    path::vec2 here = start, face = tl.start_facing_;
+    if (const auto free = planner.nearest_free(here); free && *free != here) {
+        tl.warnings_.push_back(detail::cat("the start ", detail::point(here),
                                            " is not free: starting at the nearest free point ", detail::point(*free)));
-        pos = *free;
+        here = *free;
     }
     double t = 0.0;
 
@@ -182,7 +182,7 @@ inline timeline plan_timeline(std::span<const planned_action> actions, const pat
         sp.t1 = t + len / speed;
         sp.speed = speed;
         const auto end = c.sample(len);
-        pos = end.position;
+        here = end.position;
         if (path::norm(end.tangent) > 0) face = end.tangent;
         sp.curve = std::move(c);
         t = sp.t1;
@@ -194,17 +194,17 @@ inline timeline plan_timeline(std::span<const planned_action> actions, const pat
         sp.action = i;
         sp.t0 = t;
         sp.t1 = t + seconds;
-        sp.position = pos;
+        sp.position = here;
         sp.facing = face;
         t = sp.t1;
         tl.spans_.push_back(std::move(sp));
     };
     /// The path to `goal`, or none (with a warning) when it cannot be reached.
     auto route = [&](std::size_t i, path::vec2 goal) -> std::optional<path::query_result> {
-        auto r = planner.find(pos, goal, ws);
+        auto r = planner.find(here, goal, ws);
         if (!r.found()) {
             tl.warnings_.push_back(detail::cat(name(i), ": ", detail::point(goal), " is ", path::to_string(r.status),
-                                               " from ", detail::point(pos), ": the action plays where the character is"));
+                                               " from ", detail::point(here), ": the action plays where the character is"));
             return std::nullopt;
         }
         return r;
@@ -216,7 +216,7 @@ inline timeline plan_timeline(std::span<const planned_action> actions, const pat
         info.index = i;
         info.locomotion = a.locomotion;
         info.t_begin = t;
-        info.position_begin = pos;
+        info.position_begin = here;
         const double seconds = a.duration.value_or(a.default_seconds);
         if (a.locomotion) {
             const move_speed sp = a.speed;
@@ -225,7 +225,7 @@ inline timeline plan_timeline(std::span<const planned_action> actions, const pat
                 r = route(i, *a.target);
             } else {
                 // No place to go: straight ahead for the duration, around whatever is in the way.
-                r = route(i, pos + face * (seconds * sp.typical));
+                r = route(i, here + face * (seconds * sp.typical));
             }
             if (r) {
                 info.target = r->goal;
@@ -266,7 +266,7 @@ inline timeline plan_timeline(std::span<const planned_action> actions, const pat
             hold(i, seconds);
         }
         info.t_end = t;
-        info.position_end = pos;
+        info.position_end = here;
         tl.actions_.push_back(info);
     }
     return tl;

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# plan_tests.sh TEST S2M WORKDIR FIXTURES: one test of `s2m plan` (registered by CMake).
+set -uo pipefail
+test=$1 s2m=$2 work=$3 fixtures=$4
+rm -rf "$work" && mkdir -p "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+expect_error() {
+  local want=$1 where=$2; shift 2
+  "$@" >"$work/out" 2>"$work/err"; local rc=$?
+  [ "$rc" -eq "$want" ] || fail "$* exited $rc, expected $want; stderr: $(cat "$work/err")"
+  [ "$(wc -l <"$work/err")" -eq 1 ] || fail "$*: expected one line on stderr, got: $(cat "$work/err")"
+  grep -Eq "^error: ${where}: .+" "$work/err" || fail "$*: stderr '$(cat "$work/err")' does not match 'error: ${where}: ...'"
+  [ ! -s "$work/out" ] || fail "$*: printed on stdout although it failed"
+}
+
+case $test in
+plan_default_story)
+  # The default story's schedule on the default scene: every action in order, frames tiling the
+  # timeline, one trajectory point per frame, steps no longer than the fastest speed allows, the run
+  # at a running speed and the slow walk slower than the walk that fills the way to the dances.
+  "$s2m" plan --schedule "$fixtures/schedule/default_story.json" >"$work/plan.json" || fail "plan exited $?"
+  node -e '
+    const j = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
+    const bad = (m) => { console.error(m); process.exit(1); };
+    const a = j.actions;
+    if (a.length !== 8) bad("expected 8 actions, got " + a.length);
+    if (j.planned_trajectory.length !== j.frame_count) bad("trajectory points != frame_count");
+    if (Math.abs(j.frame_count - Math.round(j.duration * j.fps)) > 0) bad("frame_count != duration * fps");
+    let frame = 0;
+    for (const x of a) {
+      if (x.start_frame !== frame) bad("action " + x.index + " starts at " + x.start_frame + ", expected " + frame);
+      if (!(x.t_begin <= x.t_arrive && x.t_arrive <= x.t_end)) bad("action " + x.index + " times out of order");
+      frame = x.end_frame;
+    }
+    if (frame !== j.frame_count) bad("actions end at " + frame + ", not " + j.frame_count);
+    const run = a[2], slow = a[6], dance = a[0];
+    if (!run.locomotion || run.content !== "run" || !(run.speed > 1.5 && run.speed < 3)) bad("run: " + JSON.stringify(run));
+    if (!slow.locomotion || slow.content !== "walk" || slow.pace !== "slow" || !(slow.speed < dance.speed))
+      bad("walk slowly: " + JSON.stringify(slow) + " vs the filler walk " + dance.speed);
+    if (dance.locomotion || !(dance.t_arrive > 0) || Math.abs(dance.t_end - dance.t_arrive - 8) > 1e-3) bad("dance: " + JSON.stringify(dance));
+    if (a[4].locomotion || a[4].target !== null) bad("eat: " + JSON.stringify(a[4]));
+    if (Math.abs(a[5].t_end - a[5].t_begin - 2.5) > 1e-3) bad("bow lasts its 2.5 s");
+    const t = j.planned_trajectory;
+    for (let i = 1; i < t.length; i++)
+      if (Math.hypot(t[i][0] - t[i-1][0], t[i][1] - t[i-1][1]) > run.speed / j.fps + 1e-3) bad("jump at frame " + i);
+    const end = t[t.length - 1], mb = a[0].target;
+    if (Math.hypot(end[0] - mb[0], end[1] - mb[1]) > 1e-3) bad("does not end back at the modest buildings");
+  ' "$work/plan.json" || fail "check of the plan"
+  ;;
+plan_errors)
+  printf '{"actions": [{"text": "run", "location": "the moon"}]}' >"$work/moon.json"
+  expect_error 2 "$(printf '%s' "$work/moon.json" | sed 's/[.]/\\./g'): /actions/0/location" "$s2m" plan --schedule "$work/moon.json"
+  grep -q "unknown location 'the moon'" "$work/err" || fail "the error does not name the location"
+  expect_error 2 "$(printf '%s' "$fixtures/schedule/bad_duration.json" | sed 's/[.]/\\./g'): /actions/0/duration" \
+    "$s2m" plan --schedule "$fixtures/schedule/bad_duration.json"
+  expect_error 2 "--fps" "$s2m" plan --schedule "$fixtures/schedule/nulls.json" --fps 0
+  printf '{"actions": [{"text": "walk", "location": "food cart", "duration": 600}]}' >"$work/slow.json"
+  "$s2m" plan --schedule - <"$work/slow.json" >"$work/slow.out" || fail "plan from stdin exited $?"
+  grep -q "outside the" "$work/slow.out" || fail "no warning for a clamped speed: $(head -c 400 "$work/slow.out")"
+  ;;
+*) fail "unknown test $test" ;;
+esac
