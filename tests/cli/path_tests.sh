@@ -3,18 +3,7 @@
 set -uo pipefail
 test=$1 s2m=$2 work=$3 fixtures=$4
 rm -rf "$work" && mkdir -p "$work"
-fail() { echo "FAIL: $*" >&2; exit 1; }
-
-# expect_error STATUS WHERE-REGEX CMD...: runs CMD, checks the status and that stderr is exactly one
-# line `error: WHERE: WHAT` with WHERE matching the regex.
-expect_error() {
-  local want=$1 where=$2; shift 2
-  "$@" >"$work/out" 2>"$work/err"; local rc=$?
-  [ "$rc" -eq "$want" ] || fail "$* exited $rc, expected $want; stderr: $(cat "$work/err")"
-  [ "$(wc -l <"$work/err")" -eq 1 ] || fail "$*: expected one line on stderr, got: $(cat "$work/err")"
-  grep -Eq "^error: ${where}: .+" "$work/err" || fail "$*: stderr '$(cat "$work/err")' does not match 'error: ${where}: ...'"
-  [ ! -s "$work/out" ] || fail "$*: printed on stdout although it failed"
-}
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 regex_quote() { printf '%s' "$1" | sed 's/[.[\*^$()+?{}|]/\\&/g'; }
 
 # check_path FILE.json FROM_X FROM_Z TO_X TO_Z RADIUS SCENE: the JSON's shape, its ends, and that every

@@ -3,15 +3,7 @@
 set -uo pipefail
 test=$1 s2m=$2 work=$3 fixtures=$4
 rm -rf "$work" && mkdir -p "$work"
-fail() { echo "FAIL: $*" >&2; exit 1; }
-expect_error() {
-  local want=$1 where=$2; shift 2
-  "$@" >"$work/out" 2>"$work/err"; local rc=$?
-  [ "$rc" -eq "$want" ] || fail "$* exited $rc, expected $want; stderr: $(cat "$work/err")"
-  [ "$(wc -l <"$work/err")" -eq 1 ] || fail "$*: expected one line on stderr, got: $(cat "$work/err")"
-  grep -Eq "^error: ${where}: .+" "$work/err" || fail "$*: stderr '$(cat "$work/err")' does not match 'error: ${where}: ...'"
-  [ ! -s "$work/out" ] || fail "$*: printed on stdout although it failed"
-}
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 case $test in
 plan_default_story)
