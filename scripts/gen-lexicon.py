@@ -43,6 +43,10 @@ Layout (little-endian; the reader is include/s2m/text/lexicon.hpp, which documen
              one direction; the reader rebuilds the other, and the hyponyms.
     EXCP     n, then entries sorted by (word, pos): word id as a delta from the previous entry's,
              pos byte, base count, base word ids.
+    DEFS     (optional) n, then per entry, by increasing synset id: the id as a delta from the previous
+             entry's (the first: from 0), the length, the ASCII text: the definitions of the verb
+             synsets (a gloss up to its first example), which manner words live in ("stroll": "walk
+             leisurely and with no apparent aim"). About 0.6 MB; the test fixtures leave it out.
 All counts and ids are unsigned LEB128 varints.
 
 --only keeps the synsets of the given words, their pertainyms and antonyms, and the hypernyms of those
@@ -96,7 +100,7 @@ def norm_word(w):
 
 class Synset:
     __slots__ = ("key", "pos", "satellite", "lexfile", "words", "lex_ids", "position_map", "ptrs",
-                 "raw_first", "raw_first_lexid", "senses", "tags", "id")
+                 "raw_first", "raw_first_lexid", "senses", "tags", "id", "definition")
 
 
 def read_wordnet(wn):
@@ -108,8 +112,11 @@ def read_wordnet(wn):
             for line in f:
                 if line.startswith("  "):
                     continue  # license header
-                fields = line.split(" | ", 1)[0].split()
+                head_part, _, gloss = line.partition(" | ")
+                fields = head_part.split()
                 s = Synset()
+                # The definition: the gloss up to its first quoted example.
+                s.definition = gloss.split('"', 1)[0].strip().rstrip(";").strip()
                 off, s.lexfile, ss_type = fields[0], int(fields[1]), fields[2]
                 s.key = (p, int(off))
                 s.pos = p
@@ -356,6 +363,20 @@ def encode(synsets, by_key, exceptions, info):
     return e
 
 
+def encode_definitions(synsets):
+    """The DEFS section: the verb synsets' definitions (ids as encode() numbers the synsets)."""
+    out = bytearray()
+    entries = [(i, s.definition) for i, s in enumerate(synsets) if s.pos == 1 and s.definition]
+    out += varint(len(entries))
+    prev = 0
+    for i, d in entries:
+        text = d.encode("ascii", "replace")
+        assert all(0x20 <= c <= 0x7E for c in text), d
+        out += varint(i - prev) + varint(len(text)) + text
+        prev = i
+    return bytes(out)
+
+
 def section(tag, data):
     return tag + struct.pack("<I", len(data)) + data
 
@@ -413,6 +434,16 @@ def write_fixtures(dirname, synsets, by_key, exceptions, license_text, command):
         return splice(buf, pos, varint_len(buf, pos), varint(value))
 
     put("tiny.s2mlex", good, None, "ok")
+    # With the optional DEFS section (verb definitions), and two defects in it.
+    defs = encode_definitions(synsets)
+    with_defs = ("INFO", "WORD", "SYNS", "EXCP", "DEFS")
+    good_defs, dat = assemble(e, order=with_defs, replace={"DEFS": defs})
+    put("with-definitions.s2mlex", good_defs, None, "ok")
+    first = varint_len(defs, 0)
+    put("defs-range.s2mlex", assemble(e, order=with_defs, replace={"DEFS": replace_varint(defs, first, e.synset_count + 5)})[0],
+        dat["DEFS"] + first, "definition of synset %d out of range (%d synsets)" % (e.synset_count + 5, e.synset_count))
+    put("defs-trailing.s2mlex", assemble(e, order=with_defs, replace={"DEFS": defs + b"\0"})[0],
+        dat["DEFS"] + len(defs), "data after the last definition")
     put("empty.s2mlex", b"", 0, "empty file")
     put("text.s2mlex", b"walk v 1\nrun v 2\n", 0, "not a story2motion lexicon")
     put("truncated-header.s2mlex", good[:20], 20, "truncated header (20 of 32 bytes)")
@@ -546,15 +577,16 @@ def main():
     if a.only:
         synsets = select(synsets, by_key, a.only)
     e = encode(synsets, by_key, exceptions, make_info(license_text, command))
-    data, _ = assemble(e)
+    defs = encode_definitions(synsets)
+    data, _ = assemble(e, order=("INFO", "WORD", "SYNS", "EXCP", "DEFS"), replace={"DEFS": defs})
     tmp = out + ".partial"
     with open(tmp, "wb") as f:
         f.write(data)
     os.replace(tmp, out)
     print("%s: %d bytes; %d words (lemmas and exception forms), %d synsets, %d word senses, %d links, "
-          "%d exceptions; sections WORD %d, SYNS %d, EXCP %d, INFO %d bytes"
+          "%d exceptions; sections WORD %d, SYNS %d, EXCP %d, DEFS %d, INFO %d bytes"
           % (os.path.relpath(out), len(data), e.word_count, e.synset_count, e.sense_count, e.link_count,
-             e.exception_count, len(e.word), len(e.syns), len(e.excp), len(e.info)), file=sys.stderr)
+             e.exception_count, len(e.word), len(e.syns), len(e.excp), len(defs), len(e.info)), file=sys.stderr)
 
 
 if __name__ == "__main__":

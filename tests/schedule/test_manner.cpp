@@ -67,14 +67,15 @@ TEST_CASE("texts travel or not, in a content and at a pace, by WordNet") {
         {"run", true, "run", 0},
         {"ran over to the food cart", true, "run", 0},
         {"jog along the lake", true, "run", 0},
-        {"sprinted", true, "run", 0},
+        {"sprinted", true, "run", 1},     // "run very fast, usually for a short distance"
         {"hurried", true, "run", 1},
         {"dash", true, "dash", 0},
         {"walk", true, "walk", 0},
         {"walked back slowly", true, "walk", -1},
         {"walk quickly", true, "walk", 1},
         {"a leisurely walk", true, "walk", -1},
-        {"strolled", true, "walk", 0},
+        {"strolled", true, "walk", -1},   // "walk leisurely and with no apparent aim"
+        {"ambled", true, "walk", -1},
         {"wandered around", true, "walk", 0},
         {"went back", true, "walk", 0},
         {"returned home", true, "walk", 0},
@@ -124,4 +125,19 @@ TEST_CASE("plan_actions resolves locations, speeds and default durations; unknow
     } catch (const s2m::error& e) {
         CHECK(std::string(e.what()).rfind("s.json: /actions/1/location: unknown location 'the moon' (the scene has: ", 0) == 0);
     }
+}
+
+TEST_CASE("the lexicon carries verb definitions (DEFS), and a lexicon without them has none") {
+    const auto stroll = lex().synset_named("stroll.v.01");
+    REQUIRE(stroll);
+    CHECK(lex().definition(*stroll) == "walk leisurely and with no apparent aim");
+    const auto dog = lex().synset_named("dog.n.01");
+    REQUIRE(dog);
+    CHECK(lex().definition(*dog).empty());   // nouns: not stored
+    const lexicon tiny = lexicon::load(std::filesystem::path(S2M_FIXTURES_DIR) / "lexicon" / "with-definitions.s2mlex");
+    const auto walk = tiny.synset_named("walk.v.01");
+    REQUIRE(walk);
+    CHECK(tiny.definition(*walk) == "use one's feet to advance; advance by steps");
+    const lexicon without = lexicon::load(std::filesystem::path(S2M_FIXTURES_DIR) / "lexicon" / "tiny.s2mlex");
+    CHECK(without.definition(*without.synset_named("walk.v.01")).empty());
 }

@@ -57,7 +57,7 @@ bool reaches(synset_id from, synset_id to, int max_depth) {
 }  // namespace
 
 TEST_CASE("the committed lexicon: size, counts, provenance") {
-    CHECK(std::filesystem::file_size(lexicon_path()) < 2'500'000);
+    CHECK(std::filesystem::file_size(lexicon_path()) < 3'000'000);   // 2.8 MB with the verbs' definitions
     const auto t0 = std::chrono::steady_clock::now();
     const lexicon l = lexicon::load(lexicon_path());
     MESSAGE("load: " << std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()

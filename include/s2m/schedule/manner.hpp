@@ -13,8 +13,9 @@
 //   - speed: the adjective clusters of slow.a.01 and fast.a.01 and of what they "also see"
 //     (unhurried, gradual; hurried, sudden), heads and similar_to satellites (sluggish, leisurely,
 //     quick, rapid...), judge the text's adjectives and, through their pertainyms, its adverbs
-//     (slowly -> slow, quickly -> quick). Slow moves at quantile 0.2 of the content's speeds, fast
-//     at 0.8.
+//     (slowly -> slow, quickly -> quick), in the text or, when it has none, in the verb's definition
+//     (stroll: "walk leisurely and with no apparent aim"; dash: "run or move very quickly or
+//     hastily"). Slow moves at quantile 0.2 of the content's speeds, fast at 0.8.
 #pragma once
 
 #include <s2m/text/lexicon.hpp>
@@ -122,7 +123,12 @@ public:
                 }
         int pace = 0;
         for (const auto& w : words) pace += pace_of_word(w);
-        // if (pace == 0) pace = pace_of_definition(*sense);
+        // The verb's own manner (stroll: "walk leisurely and with no apparent aim"), unless it is the
+        // content's head itself, whose definition only says how it differs from the others ("run:
+        // move fast by using one's feet").
+        const bool head = best == 0;
+        if (pace == 0 && !head)
+            for (const auto& w : words_of(lex_->definition(*sense))) pace += pace_of_word(w);
         m.pace = pace > 0 ? 1 : pace < 0 ? -1 : 0;
         m.speed_quantile = m.pace > 0 ? options_.fast_quantile : m.pace < 0 ? options_.slow_quantile : 0.5;
         return m;

@@ -32,6 +32,7 @@
 //            stored only for words whose sense order differs from synset order (all or none of a
 //            word's senses in one part of speech). Symmetric relations are stored in one direction;
 //            inverses (hyponyms) and the other direction are rebuilt on load.
+//   DEFS     optional: n, then per entry varint synset id delta, varint length, ASCII definition
 //   EXCP     n, then entries sorted by (word, pos): varint word id delta, pos byte, varint base
 //            count, varint base word ids (WordNet's exception lists: "ran" -> "run")
 //
@@ -186,6 +187,13 @@ public:
     std::string_view lexname(synset_id s) const noexcept {
         return lexicon_format::lexfiles[syn_lexfile_[std::size_t(s)]].name;
     }
+    /// The synset's definition (its gloss up to the first example: "walk leisurely and with no apparent
+    /// aim"), where the file has one (the default lexicon: verbs); else empty.
+    std::string_view definition(synset_id s) const noexcept {
+        const auto i = std::size_t(s);
+        if (i + 1 >= def_begin_.size()) return {};
+        return std::string_view(def_chars_).substr(def_begin_[i], def_begin_[i + 1] - def_begin_[i]);
+    }
     /// The synset's words, in WordNet's order (the first is its usual name).
     std::span<const synset_word> words(synset_id s) const noexcept {
         const auto i = std::size_t(s);
@@ -258,6 +266,8 @@ private:
     std::vector<exception_entry> exceptions_;  // sorted by (word, pos)
     std::vector<word_id> exception_bases_;
     std::string info_;
+    std::string def_chars_;                  // DEFS: the definitions, concatenated by synset
+    std::vector<std::uint32_t> def_begin_;   // synset -> its range of def_chars_ (empty without DEFS)
 };
 
 // ================================================================================================
@@ -291,7 +301,7 @@ public:
             std::size_t begin = 0, end = 0;
             bool seen = false;
         };
-        span_at word, syns, excp, info;
+        span_at word, syns, excp, info, defs;
         for (std::size_t at = f::header_size; at < b_.size();) {
             if (b_.size() - at < 8) fail(at, "truncated section header");
             const std::string_view tag = b_.substr(at, 4);
@@ -300,7 +310,7 @@ public:
             if (n > b_.size() - data_at)
                 fail(at + 4, "section '" + f::printable_tag(tag) + "' runs past the end of the payload");
             span_at* which = tag == "WORD" ? &word : tag == "SYNS" ? &syns : tag == "EXCP" ? &excp
-                           : tag == "INFO" ? &info : nullptr;
+                           : tag == "INFO" ? &info : tag == "DEFS" ? &defs : nullptr;
             if (which) {  // unknown sections are skipped: later versions may add some
                 if (which->seen) fail(at, "duplicate " + std::string(tag) + " section");
                 *which = {data_at, data_at + n, true};
@@ -315,6 +325,7 @@ public:
         read_words(f::cursor(b_, word.begin, word.end, src_, "WORD"));
         read_synsets(f::cursor(b_, syns.begin, syns.end, src_, "SYNS"));
         read_exceptions(f::cursor(b_, excp.begin, excp.end, src_, "EXCP"));
+        if (defs.seen) read_definitions(f::cursor(b_, defs.begin, defs.end, src_, "DEFS"));
         return std::move(lex_);
     }
 
@@ -328,6 +339,36 @@ private:
         q += lex_.text(word_id(w));
         q += '\'';
         return q;
+    }
+
+    /// DEFS: definitions by increasing synset id (optional; the program's lexicon has the verbs').
+    void read_definitions(lexicon_format::cursor c) {
+        const std::size_t count_at = c.offset();
+        const std::uint32_t n = c.varint();
+        const std::size_t synsets = lex_.synset_count();
+        if (n > synsets || n > c.remaining() / 2)
+            fail(count_at, "definition count " + std::to_string(n) + " does not fit");
+        lex_.def_begin_.assign(synsets + 1, 0);
+        std::uint64_t id = 0;
+        std::vector<std::pair<std::uint32_t, std::string_view>> entries;
+        entries.reserve(n);
+        for (std::uint32_t i = 0; i < n; ++i) {
+            const std::size_t at = c.offset();
+            const std::uint32_t delta = c.varint();
+            if (i > 0 && delta == 0) fail(at, "definitions not in increasing synset order");
+            id += delta;
+            if (id >= synsets) fail(at, "definition of synset " + std::to_string(id) + " out of range (" +
+                                            std::to_string(synsets) + " synsets)");
+            const std::uint32_t len = c.varint();
+            entries.emplace_back(static_cast<std::uint32_t>(id), c.bytes(len));
+        }
+        if (!c.at_end()) fail(c.offset(), "data after the last definition");
+        std::size_t next = 0;
+        for (std::size_t s = 0; s < synsets; ++s) {
+            lex_.def_begin_[s] = static_cast<std::uint32_t>(lex_.def_chars_.size());
+            if (next < entries.size() && entries[next].first == s) lex_.def_chars_ += entries[next++].second;
+        }
+        lex_.def_begin_[synsets] = static_cast<std::uint32_t>(lex_.def_chars_.size());
     }
 
     void read_words(lexicon_format::cursor c) {
