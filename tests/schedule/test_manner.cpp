@@ -102,7 +102,7 @@ TEST_CASE("texts travel or not, in a content and at a pace, by WordNet") {
     }
 }
 
-TEST_CASE("plan_actions resolves locations, speeds and default durations; unknown locations name the pointer") {
+TEST_CASE("plan_actions resolves locations, speeds and default durations, and unknown locations name the pointer") {
     const scene sc = default_scene();
     const auto sched = parse_schedule(R"({"actions": [
         {"text": "walk slowly", "location": "hot dog stand"},
