@@ -39,7 +39,8 @@ s2m_add_test_suite(test_features SOURCES features/test_features.cpp)
 
 s2m_add_test_suite(test_path SOURCES path/test_curve.cpp path/test_planner.cpp)
 
-s2m_add_test_suite(test_schedule SOURCES schedule/test_timeline.cpp schedule/test_manner.cpp)
+s2m_add_test_suite(test_schedule SOURCES schedule/test_timeline.cpp schedule/test_manner.cpp
+  schedule/test_rule_scheduler.cpp)
 
 s2m_add_test_suite(test_db SOURCES db/test_database.cpp)
 

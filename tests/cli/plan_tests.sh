@@ -50,5 +50,30 @@ plan_errors)
   "$s2m" plan --schedule - <"$work/slow.json" >"$work/slow.out" || fail "plan from stdin exited $?"
   grep -q "outside the" "$work/slow.out" || fail "no warning for a clamped speed: $(head -c 400 "$work/slow.out")"
   ;;
+schedule_default)
+  # The built-in story's schedule, and the same story from a file and from stdin; then its plan.
+  "$s2m" schedule >"$work/s.json" || fail "schedule exited $?"
+  node -e '
+    const j = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
+    const got = j.actions.map(a => a.text + "@" + (a.location || "-")).join(" | ");
+    const want = "dance@modest buildings | dance@trees | run@food cart | wave@- | eat@- | bow@- | walk slowly@modest buildings | wave goodbye with both hands@modest buildings";
+    if (got !== want) { console.error("got  " + got + "\nwant " + want); process.exit(1); }
+    if (!j.actions[4].unmatched || j.warnings.length !== 1) { console.error("eat is not reported"); process.exit(1); }
+  ' "$work/s.json" || fail "default schedule"
+  printf 'Anna jogged to the pier and waved with both hands for ten seconds.' >"$work/story.txt"
+  "$s2m" schedule --story "$work/story.txt" >"$work/a.json" || fail "schedule --story exited $?"
+  "$s2m" schedule --story - <"$work/story.txt" >"$work/b.json" || fail "schedule --story - exited $?"
+  cmp -s "$work/a.json" "$work/b.json" || fail "file and stdin differ"
+  grep -q '"location":"dock"' "$work/a.json" || fail "the pier is the dock: $(cat "$work/a.json")"
+  grep -q '"duration":10' "$work/a.json" || fail "ten seconds: $(cat "$work/a.json")"
+  "$s2m" plan --schedule "$work/a.json" >"$work/plan.json" || fail "plan of the schedule exited $?"
+  ;;
+schedule_errors)
+  expect_error 2 "$(printf '%s' "$work/none.txt" | sed 's/[.]/\\./g')" "$s2m" schedule --story "$work/none.txt"
+  printf '{"locations": 3}' >"$work/bad_scene.json"
+  expect_error 2 ".*bad_scene\\.json: /locations" "$s2m" schedule --scene "$work/bad_scene.json"
+  printf 'The sun was shining.' | "$s2m" schedule --story - >"$work/empty.json" || fail "a story with no action exited $?"
+  grep -q '"actions":\[\]' "$work/empty.json" || fail "expected no actions: $(cat "$work/empty.json")"
+  ;;
 *) fail "unknown test $test" ;;
 esac

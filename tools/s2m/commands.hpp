@@ -21,6 +21,7 @@ registered add_convert(CLI::App& app);
 registered add_build_db(CLI::App& app);
 registered add_path(CLI::App& app);
 registered add_plan(CLI::App& app);
+registered add_schedule(CLI::App& app);
 
 /// "--unit" values: a name (m, cm, mm, in, cmu) or meters per file unit; 0 = guess.
 double parse_unit(const std::string& s);

@@ -5,7 +5,8 @@
 //
 // `location` names a scene location or alias (absent or null: where the character is); `duration` is
 // seconds (absent or null: the system chooses). Extension: "sentence", the story text an action came
-// from (schedulers fill it; it is carried along, never interpreted). Every malformed field is an
+// from (schedulers fill it; it is carried along, never interpreted), and "unmatched": true when the
+// scheduler found no motion of the database for the text (it is kept so later stages can report it). Every malformed field is an
 // s2m::error naming the JSON pointer; a JSON syntax error names the line. Unknown fields are ignored.
 #pragma once
 
@@ -27,6 +28,7 @@ struct schedule_action {
     std::optional<std::string> location;
     std::optional<double> duration;  ///< seconds, > 0
     std::string sentence;            ///< where it came from in the story; may be empty
+    bool unmatched = false;          ///< a scheduler found no motion of the database for it (eat)
 };
 
 struct action_schedule {
@@ -60,6 +62,10 @@ inline action_schedule parse_schedule(std::string_view text, std::string_view fi
             act.duration = v;
         }
         if (const auto* t = r.member(a, "sentence"); t && !t->is_null()) act.sentence = r.string(*t, ptr + "/sentence");
+        if (const auto* u = r.member(a, "unmatched"); u && !u->is_null()) {
+            if (!u->is_boolean()) r.fail(ptr + "/unmatched", "must be true or false");
+            act.unmatched = u->get<bool>();
+        }
         s.actions.push_back(std::move(act));
     }
     return s;
@@ -79,6 +85,7 @@ inline nlohmann::ordered_json to_json(const action_schedule& s) {
         if (a.location) j["location"] = *a.location;
         if (a.duration) j["duration"] = *a.duration;
         if (!a.sentence.empty()) j["sentence"] = a.sentence;
+        if (a.unmatched) j["unmatched"] = true;
         out["actions"].push_back(std::move(j));
     }
     return out;

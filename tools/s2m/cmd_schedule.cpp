@@ -1,0 +1,60 @@
+// s2m schedule [--story FILE|-] [--scene FILE]: the schedule of a story (interfaces.md, "Schedule"),
+// from the rule-based scheduler (offline, WordNet). Prints {"actions": [{"text", "location",
+// "duration", "sentence", "unmatched"}], "warnings": [...]}; without --story, the built-in story.
+#include "commands.hpp"
+#include "data_files.hpp"
+
+#include <s2m/db/bandai_labels.hpp>
+#include <s2m/db/database_file.hpp>
+#include <s2m/schedule/default_story.hpp>
+#include <s2m/schedule/rule_scheduler.hpp>
+
+#include <cstdio>
+#include <memory>
+#include <set>
+#include <string>
+
+namespace s2m::cli {
+
+registered add_schedule(CLI::App& app) {
+    auto* cmd = app.add_subcommand("schedule", "print the schedule of a story: (text, location, duration) actions (JSON)");
+    struct options {
+        std::string story, scene, db;
+    };
+    auto o = std::make_shared<options>();
+    cmd->add_option("--story", o->story, "story text file, or - for standard input; default: the built-in story");
+    cmd->add_option("--scene", o->scene, "scene file (JSON) whose locations the story names; default: the built-in scene");
+    cmd->add_option("--db", o->db, "motion database whose clip descriptions are the motion vocabulary; default: the built-in one");
+    return {cmd, [o]() {
+        std::string story(schedule::default_story);
+        if (o->story == "-") {
+            story.clear();
+            for (int c; (c = std::getchar()) != EOF;) story += static_cast<char>(c);
+        } else if (!o->story.empty()) {
+            story = io::read_file(o->story);
+        }
+        const scene sc = o->scene.empty() ? default_scene() : read_scene_file(o->scene);
+        std::vector<std::string> vocabulary;
+        if (o->db.empty()) {
+            for (const auto& [content, meaning] : bandai::content_meanings) vocabulary.emplace_back(meaning);
+        } else {
+            std::set<std::string> seen;
+            for (const auto& c : load_database_file(o->db).clips)
+                if (seen.insert(c.labels.content).second) vocabulary.push_back(c.labels.content + " " + c.labels.text);
+        }
+        const lexicon lex = lexicon::load(data_file("lexicon.s2mlex"));
+        const schedule::rule_scheduler scheduler(lex, vocabulary);
+        const action_schedule s = scheduler.schedule(story, sc);
+        auto j = to_json(s);
+        j["warnings"] = nlohmann::ordered_json::array();
+        for (std::size_t i = 0; i < s.actions.size(); ++i)
+            if (s.actions[i].unmatched)
+                j["warnings"].push_back("action " + std::to_string(i) + " '" + s.actions[i].text +
+                                        "': no motion of the database matches it");
+        if (s.actions.empty()) j["warnings"].push_back("the story describes no action of the character");
+        std::printf("%s\n", j.dump().c_str());
+        return 0;
+    }};
+}
+
+}  // namespace s2m::cli
