@@ -21,6 +21,7 @@
 #include <s2m/io/scene.hpp>
 #include <s2m/io/schedule.hpp>
 #include <s2m/schedule/manner.hpp>
+#include <s2m/schedule/scheduler.hpp>
 #include <s2m/text/lexicon.hpp>
 
 #include <algorithm>
@@ -82,8 +83,7 @@ public:
                 const verb_reading v = read_verb(c.tokens);
                 const bool gerund_lead = !c.tokens.empty() && ends_with(c.tokens[0].lower, "ing");
                 const bool has_subject = v.at && subject_before(c.tokens, *v.at);
-                const bool subordinate = is_any(c.connector, {"as", "while", "when", "before", "after", "until", "once", "so"}) &&
-                                         c.connector != "so";
+                const bool subordinate = is_any(c.connector, {"as", "while", "when", "before", "after", "until", "once"});
                 bool character = subject_is_character;
                 if (has_subject) character = subject_is_character = is_character(c.tokens, *v.at, protagonist);
                 else if (subordinate && !gerund_lead) character = false;   // "after work": no clause at all
@@ -627,5 +627,7 @@ private:
     std::vector<synset_id> vocab_;
     std::optional<synset_id> person_, body_part_;
 };
+
+static_assert(story_scheduler<rule_scheduler>);
 
 }  // namespace s2m::schedule
