@@ -40,7 +40,7 @@ s2m_add_test_suite(test_features SOURCES features/test_features.cpp)
 s2m_add_test_suite(test_path SOURCES path/test_curve.cpp path/test_planner.cpp)
 
 s2m_add_test_suite(test_schedule SOURCES schedule/test_timeline.cpp schedule/test_manner.cpp
-  schedule/test_rule_scheduler.cpp)
+  schedule/test_rule_scheduler.cpp schedule/test_llm_scheduler.cpp)
 
 s2m_add_test_suite(test_db SOURCES db/test_database.cpp)
 

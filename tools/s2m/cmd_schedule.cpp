@@ -46,7 +46,7 @@ registered add_schedule(CLI::App& app) {
         const schedule::rule_scheduler scheduler(lex, vocabulary);
         const action_schedule s = scheduler.schedule(story, sc);
         auto j = to_json(s);
-        j["warnings"] = nlohmann::ordered_json::array();
+        j["warnings"] = s.warnings;
         for (std::size_t i = 0; i < s.actions.size(); ++i)
             if (s.actions[i].unmatched)
                 j["warnings"].push_back("action " + std::to_string(i) + " '" + s.actions[i].text +

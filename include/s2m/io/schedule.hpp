@@ -33,6 +33,7 @@ struct schedule_action {
 
 struct action_schedule {
     std::vector<schedule_action> actions;
+    std::vector<std::string> warnings;   ///< what the scheduler fell back on (not part of the file)
 };
 
 /// Parses and validates a schedule; `file` names it in errors.
