@@ -20,7 +20,7 @@ foreach(t path_default path_scene path_usage path_malformed)
 endforeach()
 
 # s2m plan and s2m schedule: the default story on the default scene with the default database; errors.
-foreach(t plan_default_story plan_errors schedule_default schedule_errors)
+foreach(t plan_default_story plan_errors schedule_default schedule_errors schedule_llm)
   add_test(NAME cli_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plan_tests.sh ${t} ${S2M_BIN} ${CLI_WORK}/${t}
            ${PROJECT_SOURCE_DIR}/tests/fixtures)
 endforeach()

@@ -75,5 +75,49 @@ schedule_errors)
   printf 'The sun was shining.' | "$s2m" schedule --story - >"$work/empty.json" || fail "a story with no action exited $?"
   grep -q '"actions":\[\]' "$work/empty.json" || fail "expected no actions: $(cat "$work/empty.json")"
   ;;
+schedule_llm)
+  # Against a real HTTP server on 127.0.0.1 that answers like a chat-completions endpoint: a good
+  # answer, JSON inside prose, an invalid answer then a good one, a wrong schema, a 500 and a timeout.
+  # Each ends in a schedule (the LLM's or the rule-based fallback's, with a warning), never a hang,
+  # and the key never appears in any output.
+  key="s2m-test-key-$RANDOM$RANDOM"
+  python3 "$(dirname "${BASH_SOURCE[0]}")/fake_llm.py" "$work/port" "$work/server.log" "$key" &
+  server=$!
+  trap 'kill $server 2>/dev/null' EXIT
+  for _ in $(seq 100); do [ -s "$work/port" ] && break; sleep 0.05; done
+  [ -s "$work/port" ] || fail "the fake LLM server did not start"
+  url="http://127.0.0.1:$(cat "$work/port")/v1"
+  printf 'We ran to the hot dog stand and waved goodbye.' >"$work/story.txt"
+  run_llm() {   # run_llm SCENARIO [more options]: stdout to $work/SCENARIO.json, stderr to .err
+    local scenario=$1; shift
+    S2M_LLM_API_KEY=$key timeout 30 "$s2m" schedule --story "$work/story.txt" \
+      --llm "$url" --model "$scenario" "$@" >"$work/$scenario.json" 2>"$work/$scenario.err" ||
+      fail "$scenario: exited $?: $(cat "$work/$scenario.err")"
+    ! grep -q "$key" "$work/$scenario.json" "$work/$scenario.err" || fail "$scenario: the key appears in the output"
+  }
+  check() {   # check SCENARIO EXPECT(llm|fallback) WARNING-REGEX
+    node -e '
+      const [file, expect, warning] = process.argv.slice(1);
+      const j = JSON.parse(require("fs").readFileSync(file, "utf8"));
+      // The server answer has a 4 s wave; the rule-based fallback gives no duration and keeps the sentence.
+      const llm = j.actions.length === 2 && j.actions[0].location === "food cart" && j.actions[1].duration === 4 && !j.actions[0].sentence;
+      if ((expect === "llm") !== llm) { console.error("expected the " + expect + " schedule: " + JSON.stringify(j).slice(0, 300)); process.exit(1); }
+      if (warning && !j.warnings.some(w => new RegExp(warning).test(w))) { console.error("no warning /" + warning + "/: " + JSON.stringify(j.warnings)); process.exit(1); }
+      if (!warning && j.warnings.length) { console.error("unexpected warnings: " + JSON.stringify(j.warnings)); process.exit(1); }
+    ' "$work/$1.json" "$2" "${3:-}" || fail "$1"
+  }
+  run_llm good && check good llm
+  grep -q "^good 1 auth=ok path=/v1/chat/completions" "$work/server.log" || fail "the key was not sent as a bearer token"
+  run_llm prose && check prose llm
+  run_llm invalid-then-good && check invalid-then-good llm "first answer was invalid"
+  run_llm wrong-schema && check wrong-schema fallback "LLM scheduler failed .*/actions: missing"
+  [ "$(grep -c '^wrong-schema' "$work/server.log")" -eq 2 ] || fail "a bad answer is retried exactly once"
+  run_llm error500 && check error500 fallback "HTTP 500"
+  start=$(date +%s)
+  run_llm timeout --llm-timeout 1 && check timeout fallback "LLM scheduler failed"
+  [ $(( $(date +%s) - start )) -le 3 ] || fail "the 1 s timeout took $(( $(date +%s) - start )) s"
+  expect_error 2 "--llm" "$s2m" schedule --llm "ftp://x" --model m
+  expect_error 2 "--llm-timeout" "$s2m" schedule --llm "$url" --model good --llm-timeout 0
+  ;;
 *) fail "unknown test $test" ;;
 esac

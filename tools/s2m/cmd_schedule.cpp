@@ -1,12 +1,15 @@
-// s2m schedule [--story FILE|-] [--scene FILE]: the schedule of a story (interfaces.md, "Schedule"),
-// from the rule-based scheduler (offline, WordNet). Prints {"actions": [{"text", "location",
+// s2m schedule [--story FILE|-] [--scene FILE] [--db FILE] [--llm URL --model NAME] [--llm-timeout S]:
+// the schedule of a story (interfaces.md, "Schedule"), from the rule-based scheduler (offline,
+// WordNet), or from an OpenAI-compatible LLM with the rule-based one as its fallback. Prints {"actions": [{"text", "location",
 // "duration", "sentence", "unmatched"}], "warnings": [...]}; without --story, the built-in story.
 #include "commands.hpp"
 #include "data_files.hpp"
+#include "http_transport.hpp"
 
 #include <s2m/db/bandai_labels.hpp>
 #include <s2m/db/database_file.hpp>
 #include <s2m/schedule/default_story.hpp>
+#include <s2m/schedule/llm_scheduler.hpp>
 #include <s2m/schedule/rule_scheduler.hpp>
 
 #include <cstdio>
@@ -19,12 +22,16 @@ namespace s2m::cli {
 registered add_schedule(CLI::App& app) {
     auto* cmd = app.add_subcommand("schedule", "print the schedule of a story: (text, location, duration) actions (JSON)");
     struct options {
-        std::string story, scene, db;
+        std::string story, scene, db, llm, model, timeout = "60";
     };
     auto o = std::make_shared<options>();
     cmd->add_option("--story", o->story, "story text file, or - for standard input; default: the built-in story");
     cmd->add_option("--scene", o->scene, "scene file (JSON) whose locations the story names; default: the built-in scene");
     cmd->add_option("--db", o->db, "motion database whose clip descriptions are the motion vocabulary; default: the built-in one");
+    cmd->add_option("--llm", o->llm, "base URL of an OpenAI-compatible API (e.g. http://127.0.0.1:8080/v1); the key, if any, "
+                                     "from S2M_LLM_API_KEY; without it, the offline rule-based scheduler");
+    cmd->add_option("--model", o->model, "the model name to ask for (with --llm)");
+    cmd->add_option("--llm-timeout", o->timeout, "seconds to wait for the LLM, per request")->default_val("60");
     return {cmd, [o]() {
         std::string story(schedule::default_story);
         if (o->story == "-") {
@@ -43,8 +50,29 @@ registered add_schedule(CLI::App& app) {
                 if (seen.insert(c.labels.content).second) vocabulary.push_back(c.labels.content + " " + c.labels.text);
         }
         const lexicon lex = lexicon::load(data_file("lexicon.s2mlex"));
-        const schedule::rule_scheduler scheduler(lex, vocabulary);
-        const action_schedule s = scheduler.schedule(story, sc);
+        const schedule::rule_scheduler rules(lex, vocabulary);
+        action_schedule s;
+        if (o->llm.empty()) {
+            if (!o->model.empty()) throw s2m::error("--model", "needs --llm URL");
+            s = rules.schedule(story, sc);
+        } else {
+            if (o->llm.rfind("http://", 0) != 0 && o->llm.rfind("https://", 0) != 0)
+                throw s2m::error("--llm", "expected an http:// or https:// URL, found '" + o->llm + "'");
+            double timeout = 0;
+            try {
+                std::size_t used = 0;
+                timeout = std::stod(o->timeout, &used);
+                if (used != o->timeout.size()) timeout = -1;
+            } catch (const std::exception&) {
+                timeout = -1;
+            }
+            if (!(timeout > 0 && timeout <= 3600))
+                throw s2m::error("--llm-timeout", "expected seconds from 0 to 3600, found '" + o->timeout + "'");
+            schedule::llm_options lo;
+            lo.model = o->model.empty() ? "default" : o->model;
+            const schedule::llm_scheduler llm(http_transport{o->llm, timeout}, vocabulary, rules, lo);
+            s = llm.schedule(story, sc);
+        }
         auto j = to_json(s);
         j["warnings"] = s.warnings;
         for (std::size_t i = 0; i < s.actions.size(); ++i)
