@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 APT_PACKAGES=(
-  cmake ninja-build g++ pkg-config xz-utils ca-certificates
+  cmake ninja-build g++ pkg-config xz-utils ca-certificates python3   # python3: the fake LLM server of the tests, gen-lexicon.py
   libeigen3-dev libglm-dev nlohmann-json3-dev doctest-dev libfast-float-dev libcli11-dev libxxhash-dev
   libbenchmark-dev libnanoflann-dev libcpp-httplib-dev wordnet-base
   clang libclang-rt-14-dev            # libFuzzer and the sanitizers
