@@ -114,5 +114,5 @@ TEST_CASE("the story set: expected actions found in order and placed right") {
     MESSAGE("all: " << total.found << "/" << total.expected << " found (" << 100 * found << "%), " << total.located
                     << " of them placed right (" << 100 * located << "%), " << total.produced << " produced");
     CHECK(found >= 0.88);
-    CHECK(located >= 0.90);
+    CHECK(located >= 0.92);
 }

@@ -128,7 +128,9 @@ public:
                 // "and run back": to where the character was before it came here.
                 const bool back = std::any_of(c.tokens.begin() + std::ptrdiff_t(*v.at), c.tokens.end(),
                                               [](const token& x) { return x.lower == "back"; });
-                if (!place && travels && back && been.size() >= 2) p.action.location = been[been.size() - 2];
+                // "back to that spot": the return decides, not the last place named.
+                const bool named = place && find_place(c.tokens, sc, std::nullopt).has_value();
+                if (!named && travels && back && been.size() >= 2) p.action.location = been[been.size() - 2];
                 else if (c.connector == "where" && last_place) p.action.location = *last_place;
                 else if (pending_place) p.action.location = *pending_place;
                 pending_place.reset();
