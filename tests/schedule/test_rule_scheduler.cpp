@@ -84,6 +84,13 @@ TEST_CASE("durations, order words, anaphora and plural subjects") {
         CHECK(a.empty());
     }
     {
+        const auto a = run("Sam stands by the fountain and runs to the bench. He waves there.");
+        REQUIRE(a.size() == 3);
+        CHECK(a[0].location == "fountain");
+        CHECK(a[1].location == "bench");   // a named place is not overridden by where it stood
+        CHECK(a[2].location == "bench");
+    }
+    {
         const auto a = run("I walked to the bench for 30 seconds, then sat on it for half a minute.");
         REQUIRE(a.size() == 2);
         CHECK(a[0].duration == 30.0);
@@ -114,5 +121,5 @@ TEST_CASE("the story set: expected actions found in order and placed right") {
     MESSAGE("all: " << total.found << "/" << total.expected << " found (" << 100 * found << "%), " << total.located
                     << " of them placed right (" << 100 * located << "%), " << total.produced << " produced");
     CHECK(found >= 0.88);
-    CHECK(located >= 0.92);
+    CHECK(located >= 0.93);
 }

@@ -131,8 +131,8 @@ public:
                 // "back to that spot": the return decides, not the last place named.
                 const bool named = place && find_place(c.tokens, sc, std::nullopt).has_value();
                 if (!named && travels && back && been.size() >= 2) p.action.location = been[been.size() - 2];
-                else if (c.connector == "where" && last_place) p.action.location = *last_place;
-                else if (pending_place) p.action.location = *pending_place;
+                else if (!p.action.location && c.connector == "where" && last_place) p.action.location = *last_place;
+                else if (!p.action.location && pending_place) p.action.location = *pending_place;
                 pending_place.reset();
                 if (p.action.location && (been.empty() || been.back() != *p.action.location)) been.push_back(*p.action.location);
                 p.action.duration = find_duration(c.tokens);
