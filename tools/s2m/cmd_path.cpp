@@ -21,20 +21,6 @@ namespace s2m::cli {
 
 namespace {
 
-std::string trim(std::string_view s) {
-    const auto b = s.find_first_not_of(" \t");
-    if (b == std::string_view::npos) return {};
-    return std::string(s.substr(b, s.find_last_not_of(" \t") - b + 1));
-}
-
-bool parse_number(std::string_view s, double& v) {
-    const std::string t = trim(s);
-    const char* first = t.data();
-    if (!t.empty() && t[0] == '+') ++first;
-    const auto [end, ec] = std::from_chars(first, t.data() + t.size(), v);
-    return !t.empty() && ec == std::errc() && end == t.data() + t.size() && std::isfinite(v);
-}
-
 std::string text(path::vec2 p) {
     char b[64];
     std::snprintf(b, sizeof b, "(%g, %g)", p.x, p.z);

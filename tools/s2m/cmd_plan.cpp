@@ -26,12 +26,8 @@ namespace {
 double round4(double v) { return std::round(v * 1e4) / 1e4; }
 nlohmann::ordered_json xz(path::vec2 p) { return nlohmann::ordered_json::array({round4(p.x), round4(p.z)}); }
 double parse_positive(const std::string& option, const std::string& v, double lo, double hi) {
-    try {
-        std::size_t used = 0;
-        const double x = std::stod(v, &used);
-        if (used == v.size() && x >= lo && x <= hi) return x;
-    } catch (const std::exception&) {
-    }
+    double x = 0;
+    if (parse_number(v, x) && x >= lo && x <= hi) return x;
     throw s2m::error(option, "expected a number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", found '" + v + "'");
 }
 }  // namespace
@@ -51,13 +47,7 @@ registered add_plan(CLI::App& app) {
         const double radius = parse_positive("--radius", o->radius, 0.0, 1000.0);
         const double fps = parse_positive("--fps", o->fps, 1.0, 1000.0);
         const std::string name = o->schedule == "-" ? "<stdin>" : o->schedule;
-        std::string text;
-        if (o->schedule == "-") {
-            for (int c; (c = std::getchar()) != EOF;) text += static_cast<char>(c);
-        } else {
-            text = io::read_file(o->schedule);
-        }
-        const s2m::action_schedule sched = parse_schedule(text, name);
+        const s2m::action_schedule sched = parse_schedule(read_input(o->schedule), name);
         const scene sc = o->scene.empty() ? default_scene() : read_scene_file(o->scene);
         const motion_database db = load_database_file(o->db.empty() ? data_file("default.s2mdb") : std::filesystem::path(o->db));
         const lexicon lex = lexicon::load(data_file("lexicon.s2mlex"));

@@ -33,13 +33,7 @@ registered add_schedule(CLI::App& app) {
     cmd->add_option("--model", o->model, "the model name to ask for (with --llm)");
     cmd->add_option("--llm-timeout", o->timeout, "seconds to wait for the LLM, per request")->default_val("60");
     return {cmd, [o]() {
-        std::string story(schedule::default_story);
-        if (o->story == "-") {
-            story.clear();
-            for (int c; (c = std::getchar()) != EOF;) story += static_cast<char>(c);
-        } else if (!o->story.empty()) {
-            story = io::read_file(o->story);
-        }
+        const std::string story = o->story.empty() ? std::string(schedule::default_story) : read_input(o->story);
         const scene sc = o->scene.empty() ? default_scene() : read_scene_file(o->scene);
         std::vector<std::string> vocabulary;
         if (o->db.empty()) {
@@ -59,14 +53,7 @@ registered add_schedule(CLI::App& app) {
             if (o->llm.rfind("http://", 0) != 0 && o->llm.rfind("https://", 0) != 0)
                 throw s2m::error("--llm", "expected an http:// or https:// URL, found '" + o->llm + "'");
             double timeout = 0;
-            try {
-                std::size_t used = 0;
-                timeout = std::stod(o->timeout, &used);
-                if (used != o->timeout.size()) timeout = -1;
-            } catch (const std::exception&) {
-                timeout = -1;
-            }
-            if (!(timeout > 0 && timeout <= 3600))
+            if (!parse_number(o->timeout, timeout) || !(timeout > 0 && timeout <= 3600))
                 throw s2m::error("--llm-timeout", "expected seconds from 0 to 3600, found '" + o->timeout + "'");
             schedule::llm_options lo;
             lo.model = o->model.empty() ? "default" : o->model;

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <string>
+#include <string_view>
 
 namespace s2m::cli {
 
@@ -22,6 +23,11 @@ registered add_build_db(CLI::App& app);
 registered add_path(CLI::App& app);
 registered add_plan(CLI::App& app);
 registered add_schedule(CLI::App& app);
+
+/// A finite number, surrounding blanks and a leading '+' allowed; false for anything else.
+bool parse_number(std::string_view s, double& v);
+/// The text of a file, or of standard input for "-".
+std::string read_input(const std::string& path);
 
 /// "--unit" values: a name (m, cm, mm, in, cmu) or meters per file unit; 0 = guess.
 double parse_unit(const std::string& s);

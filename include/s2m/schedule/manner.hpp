@@ -136,17 +136,11 @@ public:
 
     /// -1 for a slow word ("slowly", "leisurely"), +1 for a fast one ("quickly", "briskly"), else 0.
     int pace_of_word(std::string_view w) const {
-        for (pos p : {pos::adverb, pos::adjective}) {
-            for (synset_id s : lex_->synsets(w, p)) {
-                if (p == pos::adverb) {
-                    for (const auto& adj : lex_->pertainyms(w, pos::adverb))
-                        if (const int v = pace_of_adjective(adj)) return v;
-                } else if (const int v = pace_of_synset(s)) {
-                    return v;
-                }
-            }
-        }
-        return 0;
+        // An adverb through what it pertains to (slowly -> slow), once; then the word as an adjective.
+        if (lex_->is_adverb(w))
+            for (const auto& adj : lex_->pertainyms(w, pos::adverb))
+                if (const int v = pace_of_adjective(adj)) return v;
+        return pace_of_adjective(w);
     }
 
 private:
