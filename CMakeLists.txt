@@ -47,6 +47,7 @@ target_include_directories(s2m SYSTEM INTERFACE $<BUILD_INTERFACE:${S2M_XXHASH_I
 
 if(S2M_BUILD_TOOLS)
   add_subdirectory(tools/s2m)
+  add_subdirectory(tools/eval)
 endif()
 if(S2M_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,439 @@
+// Auto-regressive motion matching (the paper's section 3.2, after Clavet 2016 and Holden et al. 2020):
+// the character plays a database clip frame by frame; every few frames the current pose's features
+// and the desired future trajectory form a query, the nearest candidate frames are found with the
+// match/ index, and when one beats carrying on, the character jumps there (one of the top-K2, drawn
+// with the seed) and inertialisation hides the jump.
+//
+//   s2m::motion_matcher mm(db);
+//   mm.set_candidates(clips);                        // the retrieval's candidate clips (indexed once)
+//   mm.start(frame, s2m::character_frame<double>{}); // a database frame, placed in the world
+//   for (...) mm.advance(target, pose);              // target(t) -> {position, facing}; pose: world, local
+//
+// Where the character goes: root motion is the played clip's own (the change of its character frame,
+// applied to the output's), so feet stay planted. Two things pull it toward the target:
+//  1. Dynamic target trajectory. The query's future positions are the target's, but the error between
+//     where the character is and where it should be now is removed gradually over `correction_seconds`
+//     (a future point at time tau is shifted by the error times 1 - tau / correction_seconds, clamped),
+//     so one search never asks for an impossible jump and errors do not accumulate.
+//  2. Root correction, bounded by the foot-skating limit. Each frame the root moves toward the target
+//     by at most `max_correction_contact` m/s while a foot or toe touches the floor (contact bits of
+//     the database), else `max_correction_free`. The spec counts a foot as sliding when it moves more
+//     than 2.5 cm per 1/30 s while low; 0.3 m/s is 1 cm per frame, under half of that, so a planted
+//     foot that was still in the data stays under the limit. (Measured: the follow evaluation.)
+//
+// The output pose is expressed relative to the character frame while matching and inertialising
+// (Hips rotation and position relative to it, every other joint local), then placed in the world.
+// Deterministic for a seed on one platform. No allocation per frame once candidates are indexed.
+#pragma once
+
+#include <s2m/blend/foot_lock.hpp>
+#include <s2m/blend/inertialization.hpp>
+#include <s2m/core/character_frame.hpp>
+#include <s2m/core/clip.hpp>
+#include <s2m/core/error.hpp>
+#include <s2m/db/motion_database.hpp>
+#include <s2m/match/box_tree.hpp>
+#include <s2m/match/knn_result.hpp>
+#include <s2m/match/points.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <random>
+#include <span>
+#include <vector>
+
+namespace s2m {
+
+/// Where the character should be at a time, and which way it should face.
+struct target_sample {
+    vec2d position = vec2d::Zero();
+    vec2d facing = vec2d(0, 1);
+};
+
+/// A desired trajectory: `target(t)` for any t >= 0 (seconds from the start of matching).
+template <class F>
+concept trajectory_target = requires(const F& f, double t) {
+    { f(t) } -> std::convertible_to<target_sample>;
+};
+
+struct matching_options {
+    std::uint32_t search_interval = 10;   ///< frames between searches (1/3 s at 30 fps)
+    std::size_t top_k = 3;                ///< K2: one of the K2 best distinct clips is played
+    std::uint32_t exclude_radius = 20;    ///< never jump within this many frames of the playing one
+    double switch_margin = 0.2;           ///< jump only when that much cheaper than carrying on
+    double correction_seconds = 1.0;      ///< the dynamic target removes the error over this time
+    double max_correction_contact = 0.3;  ///< m/s of root correction while a foot touches
+    double max_correction_free = 1.0;     ///< m/s of root correction otherwise
+    double correction_rate = 4.0;         ///< per second: the share of the error corrected (before the caps)
+    double halflife = 0.1;                ///< inertialisation half-life, seconds
+    bool inertialize = true;              ///< false: cut straight to the new frame
+    bool foot_lock = true;                ///< keep planted toes in place (blend/foot_lock.hpp)
+    std::vector<float> group_weights;     ///< per feature group multiplier (empty: all 1)
+    std::uint64_t seed = 0;
+};
+
+/// What an output frame was made of (for the report).
+struct matched_frame {
+    std::uint32_t db_frame = 0;   ///< global database frame shown (before the inertialisation offset)
+    std::uint32_t clip = 0;
+    std::uint32_t clip_frame = 0;
+    bool jumped = false;          ///< this frame started a transition
+    float cost = 0;               ///< squared feature distance of the last search's pick
+};
+
+class motion_matcher {
+public:
+    explicit motion_matcher(const motion_database& db, matching_options options = {})
+        : db_(&db), opt_(std::move(options)), rng_(opt_.seed) {
+        if (db.frame_count() == 0) throw error("motion_matcher", "the database has no frames");
+        dt_ = db.clips.front().frame_time;
+        for (const auto& c : db.clips)
+            if (std::abs(c.frame_time - dt_) > 1e-9)
+                throw error("motion_matcher", "clips of different frame rates (" + c.name + ")");
+        const std::size_t d = db.feature_dimension();
+        weights_.assign(d, 1.0f);
+        if (!opt_.group_weights.empty()) {
+            if (opt_.group_weights.size() != db.layout.groups.size())
+                throw error("motion_matcher", "group_weights has " + std::to_string(opt_.group_weights.size()) +
+                                                  " entries for " + std::to_string(db.layout.groups.size()) + " groups");
+            for (std::size_t k = 0; k < d; ++k) weights_[k] = opt_.group_weights[db.layout.group_of(k)];
+        }
+        // Character frames of every database frame, computed per clip as the features were.
+        frames_.resize(db.frame_count());
+        for (const auto& c : db.clips) {
+            vec2d facing(0, 1);
+            for (std::uint32_t f = c.first_frame; f < c.end_frame(); ++f) {
+                frames_[f] = make_character_frame<double>(root_position(f), root_rotation(f), db.root.forward_axis, facing);
+                facing = frames_[f].facing;
+            }
+        }
+        const std::size_t n = db.joint_count();
+        rel_rot_.resize(n), prev_rot_.resize(n), shown_rot_.resize(n), rot_vel_.resize(n), new_rot_.resize(n), new_vel_.resize(n);
+        inert_ = inertializer<double>(n, 1);
+        inert_.halflife = opt_.halflife;
+        query_.resize(d);
+        seed_features_.resize(d);
+        if (opt_.foot_lock) locker_.emplace(db.skel, foot_lock_legs::for_skeleton(db.skel));
+    }
+
+    double frame_time() const noexcept { return dt_; }
+    const motion_database& database() const noexcept { return *db_; }
+    const matching_options& options() const noexcept { return opt_; }
+
+    /// The clips searched from now on. Each distinct set is indexed once and kept.
+    void set_candidates(std::span<const std::uint32_t> clips) {
+        std::vector<std::uint32_t> key(clips.begin(), clips.end());
+        std::sort(key.begin(), key.end());
+        key.erase(std::unique(key.begin(), key.end()), key.end());
+        if (key.empty()) throw error("motion_matcher", "no candidate clips");
+        for (auto c : key)
+            if (c >= db_->clips.size()) throw error("motion_matcher", "candidate clip " + std::to_string(c) + " out of range");
+        auto it = indices_.find(key);
+        if (it == indices_.end()) it = indices_.emplace(key, build_index(key)).first;
+        index_ = it->second.get();
+        index_->tree.prepare(result_, opt_.top_k * 8);
+        force_search_ = true;
+    }
+
+    /// Starts on database frame `frame`, its character frame placed at `at`.
+    void start(std::uint32_t frame, const character_frame<double>& at) {
+        if (frame >= db_->frame_count()) throw error("motion_matcher", "start frame " + std::to_string(frame) + " out of range");
+        current_ = frame;
+        seeded_ = false;
+        world_ = at;
+        time_ = 0;
+        frame_index_ = 0;
+        since_search_ = 0;
+        force_search_ = true;
+        inert_.clear();
+        if (locker_) locker_->reset();
+        relative_pose(frame, rel_rot_, rel_hips_);
+        shown_rot_ = rel_rot_, prev_rot_ = rel_rot_;
+        shown_hips_ = prev_hips_ = rel_hips_;
+        info_ = describe(frame, false, 0);
+    }
+
+    /// Starts from a pose that is not in the database (a seed take): `pose` and `previous` (one frame
+    /// earlier, for velocities) are local poses of the database skeleton; `normalized_features` its
+    /// features, normalised with the database's normaliser (lower and upper body are read from it).
+    /// The pose is placed so that its character frame is `at`.
+    void start_from_pose(pose_view<double> pose, pose_view<double> previous, std::span<const float> normalized_features,
+                         const character_frame<double>& at) {
+        if (normalized_features.size() != seed_features_.size())
+            throw error("motion_matcher", "seed features have " + std::to_string(normalized_features.size()) +
+                                              " values, the database " + std::to_string(seed_features_.size()));
+        start(0, at);
+        seeded_ = true;
+        std::copy(normalized_features.begin(), normalized_features.end(), seed_features_.begin());
+        const vec2d facing(0, 1);
+        auto rel = [&](pose_view<double> p, std::vector<quatd>& rot, vec3d& hips) {
+            const std::size_t r = db_->root.joint;
+            const auto cf = make_character_frame<double>(p.translations[r], p.rotations[r], db_->root.forward_axis, facing);
+            for (std::size_t j = 0; j < rot.size(); ++j) rot[j] = p.rotations[j];
+            rot[r] = cf.rotation().conjugate() * p.rotations[r];
+            hips = cf.to_local(p.translations[r]);
+        };
+        rel(pose, shown_rot_, shown_hips_);
+        rel(previous, prev_rot_, prev_hips_);
+        rel_rot_ = shown_rot_, rel_hips_ = shown_hips_;
+        info_ = matched_frame{};
+    }
+
+    /// The pose of the current output frame (after start: the start pose), world space, local rotations.
+    void current_pose(pose<double>& out) const { compose(out); }
+    const matched_frame& current_info() const noexcept { return info_; }
+    const character_frame<double>& character() const noexcept { return world_; }
+    double time() const noexcept { return time_; }
+
+    /// Makes the next output frame (time() + frame_time()) and writes its world pose into `out`.
+    template <trajectory_target Target> const matched_frame& advance(const Target& target, pose<double>& out) {
+        if (!index_) throw error("motion_matcher", "set_candidates() before advance()");
+        std::uint32_t next = current_ + 1;
+        // The last horizon + 1 frames of a clip are not indexed (their features run past its end):
+        // reaching them forces a jump.
+        const std::uint32_t clip_end = db_->clips[db_->clip_of(current_)].end_frame();
+        const bool ending = seeded_ || next + db_->layout.horizon() + 1 >= clip_end;
+        bool jumped = false;
+        if (force_search_ || ending || since_search_ >= opt_.search_interval) {
+            const auto pick = search(target, seeded_ || next >= clip_end ? std::nullopt : std::optional(next));
+            since_search_ = 0;
+            force_search_ = false;
+            if (pick) {
+                next = *pick;
+                jumped = true;
+            }
+        }
+        if (next >= db_->clips[db_->clip_of(current_)].end_frame() && !jumped) next = current_;  // nothing left: hold
+        seeded_ = false;
+
+        // Root motion: the new frame's own step (from the frame before it in its clip).
+        const std::uint32_t c0 = db_->clips[db_->clip_of(next)].first_frame;
+        const std::uint32_t a = next > c0 ? next - 1 : next, b = next > c0 ? next : next + 1;
+        const vec2d step = frames_[a].ground_to_local(frames_[b].position);
+        const double turn = frames_[b].yaw() - frames_[a].yaw();
+        world_.position += world_vector(step);
+        world_.facing = rotate(world_.facing, turn);
+        time_ += dt_;
+        ++frame_index_;
+        ++since_search_;
+
+        // Root correction toward the target, capped by contact (see the header).
+        const target_sample now = target(time_);
+        const vec2d err = now.position - world_.position;
+        const double touching = db_->contacts[next] != 0;
+        const double cap = (touching ? opt_.max_correction_contact : opt_.max_correction_free) * dt_;
+        vec2d fix = err * (1.0 - std::exp(-opt_.correction_rate * dt_));
+        if (fix.norm() > cap) fix *= cap / fix.norm();
+        world_.position += fix;
+
+        // The pose relative to the character frame, inertialised across a jump.
+        relative_pose(next, rel_rot_, rel_hips_);
+        if (jumped && opt_.inertialize) {
+            for (std::size_t j = 0; j < rot_vel_.size(); ++j) rot_vel_[j] = angular_velocity<double>(prev_rot_[j], shown_rot_[j], dt_);
+            relative_pose(b == next ? a : b, new_rot_, new_hips_prev_);
+            for (std::size_t j = 0; j < new_vel_.size(); ++j)
+                new_vel_[j] = b == next ? angular_velocity<double>(new_rot_[j], rel_rot_[j], dt_)
+                                        : angular_velocity<double>(rel_rot_[j], new_rot_[j], dt_);
+            const vec3d new_hips_vel = (b == next ? rel_hips_ - new_hips_prev_ : new_hips_prev_ - rel_hips_) / dt_;
+            const vec3d shown_hips_vel = (shown_hips_ - prev_hips_) / dt_;
+            inert_.transition(shown_rot_, rot_vel_, rel_rot_, new_vel_, std::span(&shown_hips_, 1),
+                              std::span(&shown_hips_vel, 1), std::span(&rel_hips_, 1), std::span(&new_hips_vel, 1));
+        }
+        inert_.update(dt_);
+        prev_rot_ = shown_rot_;
+        prev_hips_ = shown_hips_;
+        shown_rot_ = rel_rot_;
+        shown_hips_ = rel_hips_;
+        if (opt_.inertialize) inert_.apply(shown_rot_, std::span(&shown_hips_, 1));
+
+        current_ = next;
+        info_ = describe(next, jumped, jumped ? last_cost_ : info_.cost);
+        compose(out);
+        if (locker_) {
+            const std::uint8_t bits = db_->contacts[next];
+            locker_->apply(out, {(bits & 3u) != 0, (bits & 12u) != 0}, dt_);
+        }
+        return info_;
+    }
+
+    /// Forces a search on the next advance() (a new action, a new target).
+    void request_search() noexcept { force_search_ = true; }
+
+private:
+    struct candidate_index {
+        std::vector<std::uint32_t> frames;   // global frame of each indexed row
+        std::vector<float> rows;
+        match::box_tree<> tree;
+    };
+
+    std::unique_ptr<candidate_index> build_index(std::span<const std::uint32_t> clips) const {
+        auto ix = std::make_unique<candidate_index>();
+        const std::size_t d = db_->feature_dimension();
+        const std::uint32_t tail = db_->layout.horizon() + 1;
+        for (auto c : clips) {
+            const auto& info = db_->clips[c];
+            // Frames too near the end cannot be played until the next search: never land there.
+            const std::uint32_t end = info.frame_count > tail ? info.end_frame() - tail : info.first_frame;
+            for (std::uint32_t f = info.first_frame; f < end; ++f) ix->frames.push_back(f);
+        }
+        if (ix->frames.empty()) throw error("motion_matcher", "the candidate clips are all shorter than the trajectory horizon");
+        ix->rows.resize(ix->frames.size() * d);
+        for (std::size_t i = 0; i < ix->frames.size(); ++i) {
+            const auto row = db_->normalized_row(ix->frames[i]);
+            std::copy(row.begin(), row.end(), ix->rows.begin() + std::ptrdiff_t(i * d));
+        }
+        ix->tree = match::box_tree<>(match::dense_points<>(ix->rows, d), weights_);
+        return ix;
+    }
+
+    vec3d root_position(std::size_t f) const {
+        const auto& tj = db_->translated_joints;
+        for (std::size_t i = 0; i < tj.size(); ++i)
+            if (tj[i] == db_->root.joint) return db_->translations[f * tj.size() + i].cast<double>();
+        return db_->skel.offsets[db_->root.joint];
+    }
+    quatd root_rotation(std::size_t f) const {
+        return db_->rotations[f * db_->joint_count() + db_->root.joint].cast<double>();
+    }
+
+    /// Local rotations of frame f with the root's expressed relative to f's character frame.
+    void relative_pose(std::uint32_t f, std::vector<quatd>& rot, vec3d& hips) const {
+        const std::size_t n = db_->joint_count(), r = db_->root.joint;
+        for (std::size_t j = 0; j < n; ++j) rot[j] = db_->rotations[f * n + j].cast<double>();
+        rot[r] = frames_[f].rotation().conjugate() * rot[r];
+        hips = frames_[f].to_local(root_position(f));
+    }
+
+    void compose(pose<double>& out) const {
+        const std::size_t n = db_->joint_count(), r = db_->root.joint;
+        out.rotations.resize(n);
+        out.translations.resize(n);
+        for (std::size_t j = 0; j < n; ++j) {
+            out.rotations[j] = shown_rot_[j];
+            out.translations[j] = db_->skel.offsets[j];
+        }
+        out.rotations[r] = (world_.rotation() * shown_rot_[r]).normalized();
+        out.translations[r] = world_.to_world(shown_hips_);
+    }
+
+    vec2d world_vector(const vec2d& local) const {
+        const vec3d w = world_.world_direction(vec3d(local.x(), 0, local.y()));
+        return {w.x(), w.z()};
+    }
+    static vec2d rotate(const vec2d& facing, double yaw) {
+        // Yaw turns +Z toward +X: facing (sin, cos) of the heading.
+        const double h = std::atan2(facing.x(), facing.y()) + yaw;
+        return {std::sin(h), std::cos(h)};
+    }
+
+    matched_frame describe(std::uint32_t f, bool jumped, float cost) const {
+        const auto c = db_->clip_of(f);
+        return {f, std::uint32_t(c), f - db_->clips[c].first_frame, jumped, cost};
+    }
+
+    /// Fills query_: the pose groups of what is shown, the trajectory from the target.
+    template <class Target> void build_query(const Target& target) {
+        const auto& layout = db_->layout;
+        const auto& nz = db_->normalizer;
+        const std::span<const float> pose_row = seeded_ ? std::span<const float>(seed_features_) : db_->normalized_row(current_);
+        const vec2d err = target(time_).position - world_.position;
+        std::size_t o = 0;
+        for (const auto& g : layout.groups)
+            for (const auto& t : g.terms) {
+                if (t.kind == feature_term_kind::joint_position || t.kind == feature_term_kind::joint_velocity) {
+                    for (int k = 0; k < 3; ++k, ++o) query_[o] = pose_row[o];
+                    continue;
+                }
+                const double tau = double(t.index) * dt_;
+                const target_sample s = target(time_ + tau);
+                vec2d v;
+                if (t.kind == feature_term_kind::future_position) {
+                    const double keep = std::clamp(1.0 - tau / std::max(opt_.correction_seconds, 1e-6), 0.0, 1.0);
+                    v = world_.ground_to_local(s.position - err * keep);
+                } else {
+                    v = world_.ground_direction_to_local(s.facing);
+                }
+                for (int k = 0; k < 2; ++k, ++o) query_[o] = (float(v[k]) - nz.mean[o]) * nz.scale[o];
+            }
+    }
+
+    /// The frame to jump to, or nothing when carrying on (`next`) is at least as good.
+    template <class Target> std::optional<std::uint32_t> search(const Target& target, std::optional<std::uint32_t> next) {
+        build_query(target);
+        const auto& ix = *index_;
+        const std::uint32_t playing = current_;
+        const std::uint32_t radius = opt_.exclude_radius;
+        const bool near_allowed = seeded_;
+        auto excluded = [&](std::uint32_t i) {
+            if (near_allowed) return false;
+            const std::uint32_t f = ix.frames[i];
+            return (f > playing ? f - playing : playing - f) <= radius;
+        };
+        ix.tree.knn(query_, opt_.top_k * 8, result_, excluded);
+        if (result_.empty()) return std::nullopt;
+        // The best frame of each of the first K2 distinct clips.
+        std::size_t picks[64];
+        std::size_t n_picks = 0;
+        for (std::size_t i = 0; i < result_.size() && n_picks < std::min<std::size_t>(opt_.top_k, 64); ++i) {
+            const auto c = db_->clip_of(ix.frames[result_[i].index]);
+            bool seen = false;
+            for (std::size_t p = 0; p < n_picks; ++p) seen |= db_->clip_of(ix.frames[result_[picks[p]].index]) == c;
+            if (!seen) picks[n_picks++] = i;
+        }
+        if (next && is_candidate(*next)) {
+            // Jump only to frames clearly better than carrying on: every jump costs some foot sliding.
+            const float bar = distance2(db_->normalized_row(*next)) * float(1.0 - opt_.switch_margin);
+            while (n_picks > 0 && result_[picks[n_picks - 1]].distance2 >= bar) --n_picks;
+            if (n_picks == 0) return std::nullopt;
+        }
+        const std::size_t chosen = picks[n_picks > 1 ? std::uniform_int_distribution<std::size_t>(0, n_picks - 1)(rng_) : 0];
+        last_cost_ = result_[chosen].distance2;
+        return ix.frames[result_[chosen].index];
+    }
+
+    bool is_candidate(std::uint32_t f) const {
+        const auto& fr = index_->frames;
+        return std::binary_search(fr.begin(), fr.end(), f);
+    }
+    float distance2(std::span<const float> row) const noexcept {
+        float s = 0;
+        for (std::size_t k = 0; k < row.size(); ++k) {
+            const float d = row[k] - query_[k];
+            s += weights_[k] * d * d;
+        }
+        return s;
+    }
+
+    const motion_database* db_;
+    matching_options opt_;
+    std::mt19937_64 rng_;
+    double dt_ = 1.0 / 30.0;
+    std::vector<float> weights_;
+    std::vector<character_frame<double>> frames_;
+    std::map<std::vector<std::uint32_t>, std::unique_ptr<candidate_index>> indices_;
+    const candidate_index* index_ = nullptr;
+    match::knn_result result_;
+    std::vector<float> query_, seed_features_;
+
+    std::uint32_t current_ = 0;
+    bool seeded_ = false, force_search_ = true;
+    character_frame<double> world_;
+    double time_ = 0;
+    std::size_t frame_index_ = 0;
+    std::uint32_t since_search_ = 0;
+    float last_cost_ = 0;
+    matched_frame info_;
+
+    std::vector<quatd> rel_rot_, prev_rot_, shown_rot_, new_rot_;
+    std::vector<vec3d> rot_vel_, new_vel_;
+    vec3d rel_hips_ = vec3d::Zero(), prev_hips_ = vec3d::Zero(), shown_hips_ = vec3d::Zero(), new_hips_prev_ = vec3d::Zero();
+    inertializer<double> inert_;
+    std::optional<foot_locker> locker_;
+};
+
+}  // namespace s2m
