@@ -52,13 +52,22 @@ inline std::vector<story_case> load_stories(const std::filesystem::path& dir) {
 
 struct story_score {
     std::size_t expected = 0, found = 0, located = 0, produced = 0, timed = 0, durations = 0;
+    std::vector<std::string> diffs;   ///< what went wrong: missed, extra and misplaced actions
 };
 
 /// What an action is, for comparing: the travelling content, or the verb's lemma.
 inline std::string action_key(const schedule_action& a, const lexicon& lex, const schedule::manner_classifier& manners) {
     const auto m = manners.classify(a.text);
     if (m.locomotion) return "travel:" + m.content;
-    const auto w = schedule::words_of(a.text);
+    auto w = schedule::words_of(a.text);
+    // "side-step": the lexicon's verb is "sidestep" (the scheduler reads it the same way).
+    for (auto& x : w)
+        if (x.find('-') != std::string::npos && !lex.is_verb(x) && !lex.is_noun(x)) {
+            std::string joined;
+            for (char ch : x)
+                if (ch != '-') joined += ch;
+            if (lex.is_verb(joined)) x = joined;
+        }
     for (const auto& x : w)
         if (lex.is_verb(x)) {
             const auto l = lex.lemmas(x, part_of_speech::verb);
@@ -92,10 +101,15 @@ inline story_score score(const std::vector<schedule_action>& got, const std::vec
     for (std::size_t i = g.size(); i-- > 0;)
         for (std::size_t j = w.size(); j-- > 0;)
             L[i][j] = g[i] == w[j] ? L[i + 1][j + 1] + 1 : std::max(L[i + 1][j], L[i][j + 1]);
-    for (std::size_t i = 0, j = 0; i < g.size() && j < w.size();) {
+    auto where = [](const std::string& p) { return p == "(start)" ? std::string("where it started") : p; };
+    std::size_t i = 0, j = 0;
+    for (; i < g.size() && j < w.size();) {
         if (g[i] == w[j]) {
             ++s.found;
             s.located += gp[i] == wp[j];
+            if (gp[i] != wp[j])
+                s.diffs.push_back("misplaced: '" + got[i].text + "' at " + where(gp[i]) + ", expected '" + want[j].text +
+                                  "' at " + where(wp[j]));
             if (want[j].duration) {
                 ++s.durations;
                 s.timed += got[i].duration && std::abs(*got[i].duration - *want[j].duration) < 1e-6;
@@ -103,11 +117,15 @@ inline story_score score(const std::vector<schedule_action>& got, const std::vec
             ++i;
             ++j;
         } else if (L[i + 1][j] >= L[i][j + 1]) {
+            s.diffs.push_back("extra: '" + got[i].text + "' at " + where(gp[i]));
             ++i;
         } else {
+            s.diffs.push_back("missed: '" + want[j].text + "' at " + where(wp[j]));
             ++j;
         }
     }
+    for (; i < g.size(); ++i) s.diffs.push_back("extra: '" + got[i].text + "' at " + where(gp[i]));
+    for (; j < w.size(); ++j) s.diffs.push_back("missed: '" + want[j].text + "' at " + where(wp[j]));
     return s;
 }
 

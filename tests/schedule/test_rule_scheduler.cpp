@@ -1,7 +1,9 @@
 // The rule-based scheduler on the spec's default story (its expected schedule exactly) and on the
 // story set of tests/fixtures/stories/ (written before the rules were tuned): how many expected actions
-// it finds in order, and how many of those it places right. The floors sit just under what it measured
-// when committed (see the README), so that a change that makes it worse fails.
+// it finds in order, and how many of those it places right. Every found action must be placed right;
+// the floor of found actions sits just under what it measured when committed (see the README), so
+// that a change that makes it worse fails. Each story's misses, extras and misplaced actions are
+// printed (-s).
 #include <s2m/db/bandai_labels.hpp>
 #include <s2m/schedule/rule_scheduler.hpp>
 
@@ -99,6 +101,52 @@ TEST_CASE("durations, order words, anaphora and plural subjects") {
     }
 }
 
+TEST_CASE("where: other people, the way construction, timed states, relative clauses, activities") {
+    const scene sc = default_scene();
+    auto run = [&](const char* story) { return scheduler().schedule(story, sc).actions; };
+    {   // "her" is the mother, placed by the relative clause; "she waved back" is the mother's doing
+        const auto a = run("Sam waved at his mother, who stood by the food cart. She waved back. He ran to her.");
+        REQUIRE(a.size() == 2);
+        CHECK_FALSE(a[0].location);
+        CHECK(a[1].text == "run");
+        CHECK(a[1].location == "food cart");
+    }
+    {   // a person's place is no place of a wave towards them
+        const auto a = run("Tom ran to the bench. His sister was at the swings. He waved to her and walked to her.");
+        REQUIRE(a.size() == 3);
+        CHECK_FALSE(a[1].location);
+        CHECK(a[2].location == "playground");
+    }
+    {   // the way construction; "After lunch" is a time
+        const auto a = run("After lunch he made his way slowly to the pier. Anna hurried her way back to the houses.");
+        REQUIRE(a.size() == 2);
+        CHECK(a[0].text == "walk slowly");
+        CHECK(a[0].location == "dock");
+        CHECK_FALSE(a[0].unmatched);
+        CHECK(a[1].text == "hurry");
+        CHECK(a[1].location == "modest buildings");
+    }
+    {   // a state with a length of time is done; without one it is not
+        const auto a = run("We waited at the bus stop for a minute and a half. We loved this kind of weather.");
+        REQUIRE(a.size() == 1);
+        CHECK(a[0].text == "wait");
+        CHECK(a[0].location == "bus stop");
+        CHECK(a[0].duration == 90.0);
+    }
+    {   // a relative clause does not change who acts; "our warm-up" places what follows
+        const auto a = run("Our warm-up starts next to the fountain. We run for ten seconds, which is hard, and bow.");
+        REQUIRE(a.size() == 2);
+        CHECK(a[0].location == "fountain");
+        CHECK(a[1].text == "bow");
+    }
+    {   // "while" with someone else's doing in the main clause: the character's motion is the action
+        const auto a = run("I walked to the bench. While we walk slowly along the shore, she tells me a story.");
+        REQUIRE(a.size() == 2);
+        CHECK(a[1].text == "walk slowly");
+        CHECK(a[1].location == "lake");
+    }
+}
+
 TEST_CASE("the story set: expected actions found in order and placed right") {
     static const std::vector<std::string> loco{"walk", "run", "dash", "walk-back", "walk-left", "walk-right",
                                                "walk-turn-left", "walk-turn-right"};
@@ -111,15 +159,19 @@ TEST_CASE("the story set: expected actions found in order and placed right") {
         const auto s = test::score(got.actions, c.expected, lex(), manners);
         MESSAGE(c.id << ": " << s.found << "/" << s.expected << " found, " << s.located << " placed right, "
                      << s.produced << " produced");
+        for (const auto& d : s.diffs) MESSAGE(c.id << ": " << d);
         total.expected += s.expected;
         total.found += s.found;
         total.located += s.located;
         total.produced += s.produced;
+        total.timed += s.timed;
+        total.durations += s.durations;
     }
     const double found = double(total.found) / double(total.expected);
     const double located = double(total.located) / double(total.found);
     MESSAGE("all: " << total.found << "/" << total.expected << " found (" << 100 * found << "%), " << total.located
-                    << " of them placed right (" << 100 * located << "%), " << total.produced << " produced");
-    CHECK(found >= 0.88);
-    CHECK(located >= 0.93);
+                    << " of them placed right (" << 100 * located << "%), " << total.produced << " produced, "
+                    << total.timed << " of the " << total.durations << " stated durations right");
+    CHECK(found >= 0.99);
+    CHECK(total.located == total.found);   // every found action placed right
 }
