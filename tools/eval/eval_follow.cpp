@@ -162,8 +162,7 @@ int main(int argc, char** argv) {
             for (std::size_t i = 0; i < seed_poses.size(); ++i) {
                 const auto& s = seed_poses[i];
                 // Place the seed's character frame at the start, facing along the shape.
-                mm = motion_matcher(db, [&] { auto o = mo; o.seed = seed + i; return o; }());
-                mm.set_candidates(candidates);
+                mm.reseed(seed + i);
                 const auto start = target(0.0);
                 mm.start_from_pose(pose_view<double>(s.now), pose_view<double>(s.before), s.features,
                                    character_frame<double>{start.position, start.facing});
@@ -176,6 +175,15 @@ int main(int argc, char** argv) {
                 std::vector<vec2d> desired(motion.frame_count());
                 for (std::size_t f = 0; f < desired.size(); ++f) desired[f] = target.position(double(f) * motion.frame_time);
                 const auto q = measure_quality<double>(pos, db.joint_count(), motion.frame_time, qj, desired);
+                if (std::getenv("S2M_DEBUG_TRACE") && i == 0) {
+                    const std::size_t J = db.joint_count();
+                    for (std::size_t f = 0; f < info.size(); f += 10) {
+                        const auto& h = pos[f * J + qj.hips];
+                        std::fprintf(stderr, "%s t=%.2f want (%.2f %.2f) at (%.2f %.2f) err %.2f  %s:%u%s\n", name.c_str(), double(f) / 30,
+                                     desired[f].x(), desired[f].y(), h.x(), h.z(), std::hypot(h.x() - desired[f].x(), h.z() - desired[f].y()),
+                                     db.clips[info[f].clip].name.c_str(), info[f].clip_frame, info[f].jumped ? " J" : "");
+                    }
+                }
                 if (std::getenv("S2M_DEBUG_SKATE")) {
                     const std::size_t J = db.joint_count();
                     for (std::size_t f = 1; f < info.size(); ++f)

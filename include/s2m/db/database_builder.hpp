@@ -36,7 +36,7 @@ public:
     void add(const bvh::document& take, clip_labels labels, std::string_view source) {
         const skeleton& s = take.skel;
         const clip& m = take.motion;
-        if (db_.clips.empty()) start(take);
+        if (db_.clips.empty()) start(take), db_.file_meters_per_unit = take.meters_per_unit;
         else check_skeleton(s, source);
         if (m.frame_count() == 0) throw error(std::string(source), "take has no frames");
         if (db_.frame_count() + m.frame_count() > 0xFFFFFFFFu) throw error(std::string(source), "database too large");

@@ -130,6 +130,7 @@ inline std::string serialize_database(const motion_database& db) {
     meta["frame_count"] = db.frame_count();
     meta["rotation_encoding"] = "smallest-three-15";
     meta["provenance"] = db.provenance;
+    meta["file_meters_per_unit"] = db.file_meters_per_unit;
 
     std::string rot;
     rot.reserve(db.rotations.size() * 6);
@@ -377,6 +378,11 @@ private:
         if (m.contains("rotation_encoding") && m["rotation_encoding"] != "smallest-three-15")
             bad("/rotation_encoding", "unknown encoding");
         if (m.contains("provenance")) db.provenance = string(m["provenance"], "/provenance");
+        if (m.contains("file_meters_per_unit")) {
+            const double u = number(m["file_meters_per_unit"], "/file_meters_per_unit");
+            if (!(u > 0 && u < 1e3)) bad("/file_meters_per_unit", "must be a positive number of meters per unit");
+            db.file_meters_per_unit = u;
+        }
     }
 };
 

@@ -49,6 +49,8 @@ struct motion_database {
     std::vector<float> normalized;       // frame_count() * layout.dimension()
 
     std::string provenance;              // how it was built and under which license (free text)
+    double file_meters_per_unit = 0.01;  // length unit of the source takes, for writing BVH back in it
+                                         // (files without it: centimeters, as the Bandai takes)
 
     std::size_t joint_count() const noexcept { return skel.size(); }
     std::size_t frame_count() const noexcept { return joint_count() ? rotations.size() / joint_count() : 0; }

@@ -18,6 +18,8 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <limits>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -39,6 +41,34 @@ inline std::vector<std::uint32_t> locomotion_clips(const motion_database& db,
         if (forward && (!keep || keep(info))) out.push_back(c);
     }
     return out;
+}
+
+/// A frame of `clips` to start from when none is given: the one whose trajectory moves least over
+/// the layout's horizon (standing still), away from its clip's end; ties to the lower frame.
+inline std::uint32_t resting_frame(const motion_database& db, std::span<const std::uint32_t> clips) {
+    std::size_t at = 0;   // the future_position term furthest ahead
+    std::uint32_t furthest = 0;
+    bool found = false;
+    for (std::size_t g = 0, o = 0; g < db.layout.groups.size(); ++g)
+        for (const auto& t : db.layout.groups[g].terms) {
+            if (t.kind == feature_term_kind::future_position && t.index >= furthest) at = o, furthest = t.index, found = true;
+            o += t.dimension();
+        }
+    std::uint32_t best = clips.empty() ? 0 : db.clips[clips.front()].first_frame;
+    if (!found) return best;
+    double best_d = std::numeric_limits<double>::infinity();
+    const auto& nz = db.normalizer;
+    for (auto c : clips) {
+        const auto& info = db.clips[c];
+        const std::uint32_t end = info.frame_count > furthest + 1 ? info.end_frame() - furthest - 1 : info.first_frame;
+        for (std::uint32_t f = info.first_frame; f < end; ++f) {
+            const auto row = db.normalized_row(f);
+            const double x = row[at] / nz.scale[at] + nz.mean[at], z = row[at + 1] / nz.scale[at + 1] + nz.mean[at + 1];
+            const double d = x * x + z * z;
+            if (d < best_d) best_d = d, best = f;
+        }
+    }
+    return best;
 }
 
 /// Plays the matcher from its current state until `seconds` (frame 0 is the current pose), into a

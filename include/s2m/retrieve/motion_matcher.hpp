@@ -16,10 +16,12 @@
 //     (a future point at time tau is shifted by the error times 1 - tau / correction_seconds, clamped),
 //     so one search never asks for an impossible jump and errors do not accumulate.
 //  2. Root correction, bounded by the foot-skating limit. Each frame the root moves toward the target
-//     by at most `max_correction_contact` m/s while a foot or toe touches the floor (contact bits of
-//     the database), else `max_correction_free`. The spec counts a foot as sliding when it moves more
-//     than 2.5 cm per 1/30 s while low; 0.3 m/s is 1 cm per frame, under half of that, so a planted
-//     foot that was still in the data stays under the limit. (Measured: the follow evaluation.)
+//     by a share of the error (`correction_rate`), at most `max_correction_contact` m/s while a foot or
+//     toe touches the floor (contact bits of the database), else `max_correction_free`. The spec counts
+//     a foot as sliding when it moves more than 2.5 cm per 1/30 s while low; 0.4 m/s is 1.3 cm per
+//     frame, and the foot locker (blend/foot_lock.hpp) keeps planted toes where they landed while
+//     the body is corrected, so the correction bends the legs instead of sliding the feet. In flight
+//     (running) nothing touches and the larger cap applies. Measured: the follow evaluation.
 //
 // The output pose is expressed relative to the character frame while matching and inertialising
 // (Hips rotation and position relative to it, every other joint local), then placed in the world.
@@ -65,15 +67,18 @@ struct matching_options {
     std::uint32_t search_interval = 10;   ///< frames between searches (1/3 s at 30 fps)
     std::size_t top_k = 3;                ///< K2: one of the K2 best distinct clips is played
     std::uint32_t exclude_radius = 20;    ///< never jump within this many frames of the playing one
-    double switch_margin = 0.2;           ///< jump only when that much cheaper than carrying on
+    double switch_margin = 0.5;           ///< jump only when that much cheaper than carrying on
     double correction_seconds = 1.0;      ///< the dynamic target removes the error over this time
-    double max_correction_contact = 0.3;  ///< m/s of root correction while a foot touches
-    double max_correction_free = 1.0;     ///< m/s of root correction otherwise
+    double max_correction_contact = 0.4;  ///< m/s of root correction while a foot touches
+    double max_correction_free = 1.5;     ///< m/s of root correction otherwise
     double correction_rate = 4.0;         ///< per second: the share of the error corrected (before the caps)
     double halflife = 0.1;                ///< inertialisation half-life, seconds
     bool inertialize = true;              ///< false: cut straight to the new frame
     bool foot_lock = true;                ///< keep planted toes in place (blend/foot_lock.hpp)
-    std::vector<float> group_weights;     ///< per feature group multiplier (empty: all 1)
+    /// Per feature group multiplier, one per group of the database's layout. Empty: by group name,
+    /// lower_body 1, upper_body 0.5, trajectory 3 (others 1), tuned on the follow evaluation: the
+    /// trajectory must win over pose continuity for the character to keep to its path.
+    std::vector<float> group_weights;
     std::uint64_t seed = 0;
 };
 
@@ -97,7 +102,11 @@ public:
                 throw error("motion_matcher", "clips of different frame rates (" + c.name + ")");
         const std::size_t d = db.feature_dimension();
         weights_.assign(d, 1.0f);
-        if (!opt_.group_weights.empty()) {
+        if (opt_.group_weights.empty()) {
+            for (const auto& g : db.layout.groups)
+                opt_.group_weights.push_back(g.name == "upper_body" ? 0.5f : g.name == "trajectory" ? 3.0f : 1.0f);
+        }
+        {
             if (opt_.group_weights.size() != db.layout.groups.size())
                 throw error("motion_matcher", "group_weights has " + std::to_string(opt_.group_weights.size()) +
                                                   " entries for " + std::to_string(db.layout.groups.size()) + " groups");
@@ -260,6 +269,9 @@ public:
         }
         return info_;
     }
+
+    /// Restarts the random choice among the top K2 (the indexed candidates are kept).
+    void reseed(std::uint64_t seed) { rng_.seed(seed); }
 
     /// Forces a search on the next advance() (a new action, a new target).
     void request_search() noexcept { force_search_ = true; }
