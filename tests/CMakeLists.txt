@@ -46,7 +46,9 @@ s2m_add_test_suite(test_db SOURCES db/test_database.cpp)
 
 s2m_add_test_suite(test_match SOURCES match/test_brute_force.cpp match/test_indices.cpp match/test_match_database.cpp)
 
-s2m_add_test_suite(test_text SOURCES text/test_lexicon.cpp)
+s2m_add_test_suite(test_text SOURCES text/test_lexicon.cpp text/test_lexical_encoder.cpp)
+
+s2m_add_test_suite(test_retrieve SOURCES retrieve/test_text_match.cpp)
 
 # Real motion capture: the Bandai archives are unpacked into the build tree once (ctest fixtures),
 # then every take is read. Skips cleanly when ../shared is not there.
