@@ -24,3 +24,8 @@ foreach(t plan_default_story plan_errors schedule_default schedule_errors schedu
   add_test(NAME cli_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plan_tests.sh ${t} ${S2M_BIN} ${CLI_WORK}/${t}
            ${PROJECT_SOURCE_DIR}/tests/fixtures)
 endforeach()
+
+# s2m follow: a trajectory file to BVH and report with the default database; errors.
+foreach(t follow_basic follow_errors)
+  add_test(NAME cli_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/follow_tests.sh ${t} ${S2M_BIN} ${CLI_WORK}/${t})
+endforeach()

@@ -12,6 +12,7 @@
 //   s2m_eval_follow --db data/default.s2mdb --takes DIR... [--seeds 50] [--seed 0] [--json FILE] [--bvh-dir DIR]
 #include <s2m/core/forward_kinematics.hpp>
 #include <s2m/db/bandai_labels.hpp>
+#include <s2m/db/bvh_export.hpp>
 #include <s2m/db/database_file.hpp>
 #include <s2m/features/kinematics.hpp>
 #include <s2m/io/bvh.hpp>
@@ -151,7 +152,6 @@ int main(int argc, char** argv) {
         motion_matcher mm(db, mo);
         mm.set_candidates(candidates);
         nlohmann::json report = nlohmann::json::object();
-        std::array<std::size_t, 16> debug_counts{};
         std::printf("| shape | trajectory error / m | physics error / m | foot skating | max joint jump / m | ms per s of motion | jumps per s |\n");
         std::printf("|---|---|---|---|---|---|---|\n");
         for (const std::string name : {"wave", "circle", "square"}) {
@@ -175,31 +175,6 @@ int main(int argc, char** argv) {
                 std::vector<vec2d> desired(motion.frame_count());
                 for (std::size_t f = 0; f < desired.size(); ++f) desired[f] = target.position(double(f) * motion.frame_time);
                 const auto q = measure_quality<double>(pos, db.joint_count(), motion.frame_time, qj, desired);
-                if (std::getenv("S2M_DEBUG_TRACE") && i == 0) {
-                    const std::size_t J = db.joint_count();
-                    for (std::size_t f = 0; f < info.size(); f += 10) {
-                        const auto& h = pos[f * J + qj.hips];
-                        std::fprintf(stderr, "%s t=%.2f want (%.2f %.2f) at (%.2f %.2f) err %.2f  %s:%u%s\n", name.c_str(), double(f) / 30,
-                                     desired[f].x(), desired[f].y(), h.x(), h.z(), std::hypot(h.x() - desired[f].x(), h.z() - desired[f].y()),
-                                     db.clips[info[f].clip].name.c_str(), info[f].clip_frame, info[f].jumped ? " J" : "");
-                    }
-                }
-                if (std::getenv("S2M_DEBUG_SKATE")) {
-                    const std::size_t J = db.joint_count();
-                    for (std::size_t f = 1; f < info.size(); ++f)
-                        for (int side = 0; side < 2; ++side) {
-                            const auto& a = pos[(f - 1) * J + qj.toes[side]];
-                            const auto& b = pos[f * J + qj.toes[side]];
-                            if (a.y() < 0.05 && b.y() < 0.05) {
-                                const bool slid = std::hypot(b.x() - a.x(), b.z() - a.z()) > 0.025;
-                                std::size_t since = 0;
-                                while (since < f && !info[f - since].jumped) ++since;
-                                const bool contact = (db.contacts[info[f].db_frame] >> (2 * side)) & 3u;
-                                const bool prevc = (db.contacts[info[f - 1].db_frame] >> (2 * side)) & 3u;
-                                debug_counts[(slid ? 8 : 0) + (since < 10 ? 4 : 0) + (contact ? 2 : 0) + (prevc ? 1 : 0)]++;
-                            }
-                        }
-                }
                 sum.trajectory_error += q.trajectory_error;
                 sum.physics_error += q.physics_error;
                 sum.foot_skating += q.foot_skating;
@@ -207,24 +182,10 @@ int main(int argc, char** argv) {
                 worst_skate = std::max(worst_skate, q.foot_skating);
                 if (!bvh_dir.empty()) {
                     fs::create_directories(bvh_dir);
-                    bvh::document d;
-                    d.skel = db.skel;
-                    d.motion = motion;
-                    d.meters_per_unit = 0.01;
-                    d.channels.resize(db.joint_count());
-                    for (std::size_t j = 0; j < db.joint_count(); ++j) {
-                        if (db.skel.parents[j] < 0) d.channels[j].list = {bvh::channel::x_position, bvh::channel::y_position, bvh::channel::z_position};
-                        for (auto c : {bvh::channel::z_rotation, bvh::channel::y_rotation, bvh::channel::x_rotation}) d.channels[j].list.push_back(c);
-                    }
-                    bvh::write_file(fs::path(bvh_dir) / (name + "_" + std::to_string(i) + ".bvh"), d);
+                    bvh::write_file(fs::path(bvh_dir) / (name + "_" + std::to_string(i) + ".bvh"), to_bvh_document(db, motion));
                 }
             }
             const double n = double(seed_poses.size());
-            if (std::getenv("S2M_DEBUG_SKATE")) {
-                for (int k = 0; k < 16; ++k)
-                    std::fprintf(stderr, "slid=%d recentjump=%d contact=%d prevcontact=%d: %zu\n", k >> 3, (k >> 2) & 1, (k >> 1) & 1, k & 1, debug_counts[k]);
-                debug_counts.fill(0);
-            }
             std::printf("| %s | %.3f | %.4f | %.4f (worst %.4f) | %.3f | %.2f | %.2f |\n", name.c_str(), sum.trajectory_error / n,
                         sum.physics_error / n, sum.foot_skating / n, worst_skate, worst_jump, ms / n / 21.0, double(jumps) / n / 21.0);
             report[name] = {{"trajectory_error", sum.trajectory_error / n}, {"physics_error", sum.physics_error / n},
