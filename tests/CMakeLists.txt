@@ -30,10 +30,10 @@ endfunction()
 
 s2m_add_test_suite(test_core SOURCES
   core/test_euler.cpp core/test_rotation6d.cpp core/test_quaternion.cpp core/test_skeleton.cpp
-  core/test_forward_kinematics.cpp core/test_character_frame.cpp)
+  core/test_forward_kinematics.cpp core/test_character_frame.cpp core/test_two_bone_ik.cpp)
 
 s2m_add_test_suite(test_io SOURCES
-  io/test_bvh_reader.cpp io/test_bvh_writer.cpp io/test_bvh_malformed.cpp io/test_numbers.cpp io/test_scene.cpp io/test_schedule.cpp)
+  io/test_bvh_reader.cpp io/test_bvh_writer.cpp io/test_bvh_malformed.cpp io/test_numbers.cpp io/test_scene.cpp io/test_schedule.cpp io/test_trajectory.cpp)
 
 s2m_add_test_suite(test_features SOURCES features/test_features.cpp)
 
@@ -48,7 +48,11 @@ s2m_add_test_suite(test_match SOURCES match/test_brute_force.cpp match/test_indi
 
 s2m_add_test_suite(test_text SOURCES text/test_lexicon.cpp text/test_lexical_encoder.cpp)
 
-s2m_add_test_suite(test_retrieve SOURCES retrieve/test_text_match.cpp)
+s2m_add_test_suite(test_retrieve SOURCES retrieve/test_text_match.cpp retrieve/test_motion_matcher.cpp)
+
+s2m_add_test_suite(test_blend SOURCES blend/test_inertialization.cpp)
+
+s2m_add_test_suite(test_metrics SOURCES metrics/test_quality.cpp)
 
 # Real motion capture: the Bandai archives are unpacked into the build tree once (ctest fixtures),
 # then every take is read. Skips cleanly when ../shared is not there.
