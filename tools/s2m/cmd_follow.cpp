@@ -75,7 +75,7 @@ registered add_follow(CLI::App& app) {
         std::vector<std::string> warnings;
         std::vector<std::uint32_t> candidates = locomotion_clips(db);
         if (candidates.empty()) throw s2m::error(o->db.empty() ? "default.s2mdb" : o->db, "the database has no forward-locomotion clips (walk, run, dash)");
-        if (!o->text.empty()) candidates = narrow_by_text(db, candidates, o->text, warnings);
+        if (!o->text.empty()) candidates = narrow_by_text(db, o->text, warnings);
 
         const polyline_target target(traj.points);
         matching_options mo;

@@ -147,6 +147,7 @@ public:
         index_ = it->second.get();
         index_->tree.prepare(result_, opt_.top_k * 8);
         force_search_ = true;
+        hold_ = false;
     }
 
     /// Starts on database frame `frame`, its character frame placed at `at`.
@@ -202,6 +203,7 @@ public:
     /// Makes the next output frame (time() + frame_time()) and writes its world pose into `out`.
     template <trajectory_target Target> const matched_frame& advance(const Target& target, pose<double>& out) {
         if (!index_) throw error("motion_matcher", "set_candidates() before advance()");
+        if (hold_) return advance_held(target, out);
         std::uint32_t next = current_ + 1;
         // The last horizon + 1 frames of a clip are not indexed (their features run past its end):
         // reaching them forces a jump.
@@ -231,15 +233,59 @@ public:
         ++frame_index_;
         ++since_search_;
 
-        // Root correction toward the target, capped by contact (see the header).
+        correct_root(target, next);
+
+        return finish_frame(next, jumped, a, b, out);
+    }
+
+    /// Stands: from the next advance() the character shows database frame `frame` (a still pose,
+    /// say resting_frame()) without root motion until set_candidates() or release(); the switch to it
+    /// is inertialised. For an action with no motion in the database ("replaced by standing").
+    void hold(std::uint32_t frame) {
+        if (frame >= db_->frame_count()) throw error("motion_matcher", "hold frame " + std::to_string(frame) + " out of range");
+        hold_ = true;
+        hold_frame_ = frame;
+    }
+    void release() noexcept {
+        hold_ = false;
+        force_search_ = true;
+    }
+    bool holding() const noexcept { return hold_; }
+
+    /// Restarts the random choice among the top K2 (the indexed candidates are kept).
+    void reseed(std::uint64_t seed) { rng_.seed(seed); }
+
+    /// Forces a search on the next advance() (a new action, a new target).
+    void request_search() noexcept { force_search_ = true; }
+
+private:
+    /// A held frame: no search and no root motion; the root still moves toward the target (capped).
+    template <class Target> const matched_frame& advance_held(const Target& target, pose<double>& out) {
+        const std::uint32_t next = hold_frame_;
+        const bool jumped = next != current_;
+        time_ += dt_;
+        ++frame_index_;
+        correct_root(target, next);
+        const std::uint32_t c0 = db_->clips[db_->clip_of(next)].first_frame;
+        const std::uint32_t a = next > c0 ? next - 1 : next, b = next > c0 ? next : next + 1;
+        seeded_ = false;
+        return finish_frame(next, jumped, a, b, out);
+    }
+
+    /// Root correction toward the target, capped by contact (see the header).
+    template <class Target> void correct_root(const Target& target, std::uint32_t shown) {
         const target_sample now = target(time_);
         const vec2d err = now.position - world_.position;
-        const double touching = db_->contacts[next] != 0;
+        const double touching = db_->contacts[shown] != 0;
         const double cap = (touching ? opt_.max_correction_contact : opt_.max_correction_free) * dt_;
         vec2d fix = err * (1.0 - std::exp(-opt_.correction_rate * dt_));
         if (fix.norm() > cap) fix *= cap / fix.norm();
         world_.position += fix;
+    }
 
+    /// Shows database frame `next` (after the root has moved): relative pose, inertialisation across
+    /// a jump, the world pose and the foot locks. `a`, `b`: the frame pair giving its velocity.
+    const matched_frame& finish_frame(std::uint32_t next, bool jumped, std::uint32_t a, std::uint32_t b, pose<double>& out) {
         // The pose relative to the character frame, inertialised across a jump.
         relative_pose(next, rel_rot_, rel_hips_);
         if (jumped && opt_.inertialize) {
@@ -270,13 +316,7 @@ public:
         return info_;
     }
 
-    /// Restarts the random choice among the top K2 (the indexed candidates are kept).
-    void reseed(std::uint64_t seed) { rng_.seed(seed); }
 
-    /// Forces a search on the next advance() (a new action, a new target).
-    void request_search() noexcept { force_search_ = true; }
-
-private:
     struct candidate_index {
         std::vector<std::uint32_t> frames;   // global frame of each indexed row
         std::vector<float> rows;
@@ -446,6 +486,8 @@ private:
     vec3d rel_hips_ = vec3d::Zero(), prev_hips_ = vec3d::Zero(), shown_hips_ = vec3d::Zero(), new_hips_prev_ = vec3d::Zero();
     inertializer<double> inert_;
     std::optional<foot_locker> locker_;
+    bool hold_ = false;
+    std::uint32_t hold_frame_ = 0;
 };
 
 }  // namespace s2m

@@ -1,0 +1,161 @@
+// Text-based motion retrieval along a story's timeline (the paper's section 3.2 as a whole): each
+// action's candidate clips by text, then auto-regressive motion matching toward the timeline's
+// trajectory S(t). Locomotion follows the path; any other action plays in place at its location for
+// its duration, after the walk that brings the character there.
+//
+//   const auto cands = s2m::plan_candidates(db, matcher, planned.actions);
+//   s2m::retrieve_timeline(mm, tl, cands, [&](const s2m::pose<double>& p, const s2m::retrieved_frame& f) {...});
+//
+// Candidates per action:
+//   - its move (a locomotion action, "ran over to the food cart"): the locomotion clips its text asks
+//     for (locomotion.hpp: manner and style);
+//   - its act (anything else, "danced happily"): the top-K1 clips by text with outliers removed
+//     (candidates.hpp); a text with no acceptable clip ("ate a hot dog") is reported and the
+//     character stands: the stillest frame of its walking clips (resting_frame), held;
+//   - the walk to its place: walking clips in the styles of its act's candidates (a happy dance is
+//     walked to happily), else in the normal style, else any walk.
+// Frames come out one at a time through a callback, so the caller can stream them.
+#pragma once
+
+#include <s2m/db/motion_database.hpp>
+#include <s2m/retrieve/candidates.hpp>
+#include <s2m/retrieve/follow.hpp>
+#include <s2m/retrieve/locomotion.hpp>
+#include <s2m/retrieve/motion_matcher.hpp>
+#include <s2m/retrieve/text_match.hpp>
+#include <s2m/schedule/timeline.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace s2m {
+
+struct action_candidates {
+    std::vector<std::uint32_t> move;   ///< locomotion clips for the action's moving spans
+    std::vector<std::uint32_t> act;    ///< clips for its in-place span (non-locomotion actions)
+    bool matched = true;               ///< false: no clip fits the text; the character stands
+    float similarity = 0;              ///< best text similarity
+    std::string warning;               ///< why not matched
+};
+
+struct retrieval_options {
+    candidate_options candidates;
+    locomotion_choice_options locomotion;
+    /// Narrow a move's clips to those near its planned speed (locomotion.hpp). Off: measured on the
+    /// default story, the few slow takes of the default database (straight, or turning at half a
+    /// walk's speed) followed "walk slowly" worse (20 m off) than the normal walks at their own pace
+    /// (0.7 m off on arrival).
+    bool match_speed = false;
+};
+
+namespace detail {
+/// Walking clips (the "walk" family) of the given styles; if none, of the normal style; if none, all.
+inline std::vector<std::uint32_t> walks_in_styles(const motion_database& db, const std::vector<std::string>& styles) {
+    const auto walks = locomotion_clips(db, [](const db_clip& c) { return c.labels.content.rfind("walk", 0) == 0; });
+    for (const std::vector<std::string>& want : {styles, std::vector<std::string>{"normal"}}) {
+        std::vector<std::uint32_t> out;
+        for (auto c : walks)
+            if (std::find(want.begin(), want.end(), db.clips[c].labels.style) != want.end()) out.push_back(c);
+        if (!out.empty()) return out;
+    }
+    return walks.empty() ? locomotion_clips(db) : walks;
+}
+}  // namespace detail
+
+template <class Matcher>
+std::vector<action_candidates> plan_candidates(const motion_database& db, const Matcher& matcher,
+                                               std::span<const schedule::planned_action> actions,
+                                               const retrieval_options& o = {}) {
+    std::vector<action_candidates> out;
+    std::vector<float> scores(db.clips.size());
+    const std::vector<float> speeds = o.match_speed ? clip_speeds(db) : std::vector<float>{};
+    for (const auto& a : actions) {
+        action_candidates c;
+        matcher.scores(a.text, scores);
+        if (a.locomotion) {
+            const auto choice = o.match_speed ? choose_locomotion(db, scores, o.locomotion, speeds, a.speed.typical)
+                                              : choose_locomotion(db, scores, o.locomotion);
+            c.move = choice.clips;
+            c.similarity = choice.best_similarity;
+        } else {
+            const auto set = select_candidates(db, top_k(scores, o.candidates.k1), o.candidates);
+            c.similarity = set.similarity.empty() ? 0.0f : set.similarity.front();
+            std::vector<std::string> styles;
+            if (set.matched) {
+                c.act = set.clips;
+                for (auto k : set.clips) {
+                    const auto& s = db.clips[k].labels.style;
+                    if (std::find(styles.begin(), styles.end(), s) == styles.end()) styles.push_back(s);
+                }
+            } else {
+                c.matched = false;
+                c.warning = "no motion matches '" + a.text + "' (" + set.warning + "): standing instead";
+                c.similarity = top_k(scores, 1).empty() ? 0.0f : top_k(scores, 1).front().similarity;
+            }
+            c.move = detail::walks_in_styles(db, styles);
+            if (!set.matched) c.act = c.move;
+        }
+        out.push_back(std::move(c));
+    }
+    return out;
+}
+
+/// What an output frame of a timeline was made of.
+struct retrieved_frame {
+    matched_frame match;
+    std::size_t action = 0;
+    bool moving = false;
+};
+
+/// The timeline's trajectory as a trajectory_target.
+struct timeline_target {
+    const schedule::timeline* tl;
+    target_sample operator()(double t) const {
+        const auto s = tl->at(t);
+        return {vec2d(s.position.x, s.position.z), vec2d(s.facing.x, s.facing.z)};
+    }
+};
+
+/// Plays the timeline from its start: round(duration * fps) + 1 frames, each handed to
+/// `on_frame(const pose<double>&, const retrieved_frame&)` (world pose, local rotations).
+template <class OnFrame>
+void retrieve_timeline(motion_matcher& mm, const schedule::timeline& tl, std::span<const action_candidates> cands,
+                       OnFrame&& on_frame) {
+    if (cands.empty()) return;
+    const timeline_target target{&tl};
+    const double dt = mm.frame_time();
+    const auto n = std::size_t(std::llround(tl.duration() / dt)) + 1;
+    auto set_for = [&](const schedule::timeline_sample& s) -> const std::vector<std::uint32_t>& {
+        const auto& c = cands[std::min(s.action, cands.size() - 1)];
+        return s.moving || c.act.empty() ? c.move : c.act;
+    };
+    // An in-place action with no motion stands: the stillest frame of its walking clips, held.
+    auto standing = [&](const schedule::timeline_sample& s) {
+        return !s.moving && !cands[std::min(s.action, cands.size() - 1)].matched;
+    };
+    const auto first = tl.at(0.0);
+    const std::vector<std::uint32_t>* current = &set_for(first);
+    mm.set_candidates(*current);
+    if (standing(first)) mm.hold(resting_frame(mm.database(), *current));
+    const target_sample t0 = target(0.0);
+    mm.start(resting_frame(mm.database(), *current), character_frame<double>{t0.position, t0.facing});
+    pose<double> p(mm.database().joint_count());
+    mm.current_pose(p);
+    on_frame(static_cast<const pose<double>&>(p), retrieved_frame{mm.current_info(), first.action, first.moving});
+    for (std::size_t f = 1; f < n; ++f) {
+        const auto s = tl.at(double(f) * dt);
+        const auto& want = set_for(s);
+        if (&want != current) {
+            current = &want;
+            mm.set_candidates(want);
+            if (standing(s)) mm.hold(resting_frame(mm.database(), want));
+        }
+        const auto& info = mm.advance(target, p);
+        on_frame(static_cast<const pose<double>&>(p), retrieved_frame{info, s.action, s.moving});
+    }
+}
+
+}  // namespace s2m
