@@ -5,7 +5,8 @@
 # S2M_WASM_SOURCES; helpers shared by the bindings are in js_util.hpp. Sources are compiled into
 # the executable itself (not a static library) so that no binding block is dropped by the linker.
 set(S2M_WASM_SOURCES
-  bindings.cpp        # version(), bvhInfo(text)
+  bindings.cpp            # version(), bvhInfo(text)
+  schedule_bindings.cpp   # loadLexicon, defaultVocabulary, ruleSchedule, LlmConversation (llm_fetch.mjs drives it)
 )
 
 add_executable(s2m_wasm ${S2M_WASM_SOURCES})
@@ -30,4 +31,12 @@ if(S2M_BUILD_TESTS)
            COMMAND ${CMAKE_CROSSCOMPILING_EMULATOR} ${CMAKE_CURRENT_SOURCE_DIR}/test_module.mjs
                    $<TARGET_FILE:s2m_wasm> ${PROJECT_SOURCE_DIR}/tests/fixtures)
   set_tests_properties(wasm_module_node PROPERTIES TIMEOUT 60)
+
+  # llm_fetch.mjs (fetch() as the LLM scheduler's transport) against tests/cli/fake_llm.py on
+  # 127.0.0.1. It needs node's fetch(), which the emulator's --no-experimental-fetch turns off: plain node.
+  set(S2M_NODE_WITH_FETCH /usr/bin/node CACHE FILEPATH "node 18+ (with fetch()) for wasm_llm_fetch_node")
+  add_test(NAME wasm_llm_fetch_node
+           COMMAND ${S2M_NODE_WITH_FETCH} ${CMAKE_CURRENT_SOURCE_DIR}/test_llm_fetch.mjs
+                   $<TARGET_FILE:s2m_wasm> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(wasm_llm_fetch_node PROPERTIES TIMEOUT 60)
 endif()

@@ -139,3 +139,26 @@ TEST_CASE("two bad answers, HTTP errors and transport failures fall back to the 
         check_fallback(t, "no JSON object", 2);
     }
 }
+
+TEST_CASE("the conversation step by step, as a transport that cannot block drives it") {
+    const auto sc = default_scene();
+    schedule::llm_conversation c(schedule::llm_system_prompt(sc, vocabulary()), story, sc, {"m"});
+    REQUIRE_FALSE(c.done());
+    const auto first = nlohmann::json::parse(c.next_request());
+    CHECK(first["model"] == "m");
+    CHECK(first["messages"].size() == 2);
+    c.on_reply(chat(R"({"actions": [{"text": "run", "location": "the moon"}]})"));
+    REQUIRE_FALSE(c.done());
+    const auto retry = nlohmann::json::parse(c.next_request());
+    REQUIRE(retry["messages"].size() == 4);
+    CHECK(retry["messages"][3]["content"] == schedule::llm_retry_message(c.failure()));
+    c.on_reply({0, "", "connection refused"});
+    REQUIRE(c.done());
+    CHECK_FALSE(c.result());
+    CHECK(c.failure() == "request failed: connection refused");
+    const auto s = c.finish(rules());
+    REQUIRE_FALSE(s.warnings.empty());
+    CHECK(s.warnings[0] == schedule::llm_fallback_warning("request failed: connection refused"));
+    c.on_reply(chat(R"({"actions": [{"text": "run"}]})"));   // after the end: ignored
+    CHECK_FALSE(c.result());
+}

@@ -11,6 +11,10 @@
 // A bad answer is sent back once with the validation error; if the second answer is bad too, or the
 // request fails (connection, timeout, HTTP error), the fallback scheduler (the rule-based one) answers
 // and the warnings say why.
+//
+// llm_conversation is that exchange step by step (next_request() / on_reply()), for a transport that
+// cannot block: the browser build drives it from JavaScript with fetch() (wasm/llm_fetch.mjs);
+// llm_scheduler drives it with a synchronous transport.
 #pragma once
 
 #include <s2m/io/scene.hpp>
@@ -19,8 +23,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <concepts>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -124,6 +130,104 @@ inline action_schedule parse_llm_schedule(std::string_view answer, const scene& 
     return s;
 }
 
+/// The instructions: the schema, the scene's locations and the motion vocabulary (the database's
+/// contents' descriptions).
+inline std::string llm_system_prompt(const scene& sc, std::span<const std::string> vocabulary) {
+    std::string locations, motions;
+    for (const auto& l : sc.locations) locations += (locations.empty() ? "" : ", ") + l.name;
+    for (const auto& v : vocabulary) motions += "\n- " + v;
+    return "You schedule the actions of one character (a group acting together counts as one) in a story. "
+           "List, in the order they happen, only what the character does with its body; skip descriptions "
+           "of the world, feelings and thoughts. Answer with only a JSON object: "
+           "{\"actions\": [{\"text\": \"short action phrase, verb first, with its manner words, e.g. "
+           "'walk slowly' or 'wave goodbye with both hands'\", \"location\": \"one of the scene's locations, "
+           "or null for where the character already is\", \"duration\": seconds as a number, or null when "
+           "the story does not say}]}. A movement to a place is one action with that location. "
+           "The scene's locations: " +
+           locations + ". The motions the character can perform:" + motions;
+}
+
+/// The user message that sends an invalid answer back, with what was wrong with it.
+inline std::string llm_retry_message(std::string_view why) {
+    return "That answer is invalid: " + std::string(why) + ". Answer again with only the JSON object, in the same schema.";
+}
+
+/// The first warning of a schedule the fallback made because the LLM failed.
+inline std::string llm_fallback_warning(std::string_view why) {
+    return "LLM scheduler failed (" + std::string(why) + "): the rule-based scheduler made this schedule";
+}
+
+/// One schedule request to the endpoint, step by step, for transports that cannot block (the browser's
+/// fetch() is asynchronous): while !done(), POST next_request() and hand its reply to on_reply(); then
+/// finish(fallback) is the schedule. llm_scheduler::schedule drives it with a synchronous transport.
+///
+///     llm_conversation c(llm_system_prompt(sc, vocabulary), story, sc, options);
+///     while (!c.done()) c.on_reply(post(c.next_request()));
+///     action_schedule s = c.finish(rules);   // the LLM's schedule, or the rules' with a warning
+class llm_conversation {
+public:
+    llm_conversation(std::string system_prompt, std::string_view story, scene sc, llm_options options = {})
+        : story_(story), scene_(std::move(sc)), options_(std::move(options)) {
+        messages_.push_back({{"role", "system"}, {"content", std::move(system_prompt)}});
+        messages_.push_back({{"role", "user"}, {"content", story_}});
+    }
+
+    /// Whether the conversation is over: an answer was valid, or it failed (failure() says why).
+    bool done() const noexcept { return done_; }
+
+    /// The chat-completions request body to POST next (JSON); only while !done().
+    std::string next_request() const {
+        const nlohmann::json body = {{"model", options_.model}, {"messages", messages_}, {"temperature", options_.temperature}};
+        return body.dump();
+    }
+
+    /// Takes the reply to next_request(). A failed request ends the conversation (asking again would
+    /// wait again); an invalid answer is sent back with its error while tries are left.
+    void on_reply(const http_reply& reply) {
+        if (done_) return;
+        const chat_answer answer = detail::answer_of(reply);
+        if (!answer.content) {
+            why_ = answer.error;
+            done_ = true;
+            return;
+        }
+        try {
+            action_schedule s = parse_llm_schedule(*answer.content, scene_);
+            if (attempts_ > 0) s.warnings.push_back("the LLM's first answer was invalid (" + why_ + "); its second was used");
+            result_ = std::move(s);
+            done_ = true;
+        } catch (const s2m::error& e) {
+            why_ = e.what();
+            messages_.push_back({{"role", "assistant"}, {"content", *answer.content}});
+            messages_.push_back({{"role", "user"}, {"content", llm_retry_message(why_)}});
+        }
+        if (!done_ && ++attempts_ >= std::max(1, options_.max_tries)) done_ = true;
+    }
+
+    /// Once done: the LLM's schedule, or null when it failed.
+    const std::optional<action_schedule>& result() const noexcept { return result_; }
+    /// Once done without a result: why (the last validation or request error).
+    const std::string& failure() const noexcept { return why_; }
+
+    /// Once done: the LLM's schedule, or the fallback's for the story with llm_fallback_warning first.
+    template <story_scheduler Fallback> action_schedule finish(const Fallback& fallback) const {
+        if (result_) return *result_;
+        action_schedule s = fallback.schedule(story_, scene_);
+        s.warnings.insert(s.warnings.begin(), llm_fallback_warning(why_));
+        return s;
+    }
+
+private:
+    std::string story_;
+    scene scene_;
+    llm_options options_;
+    nlohmann::json messages_ = nlohmann::json::array();
+    int attempts_ = 0;   ///< invalid answers so far
+    bool done_ = false;
+    std::string why_;
+    std::optional<action_schedule> result_;
+};
+
 template <chat_transport Transport, story_scheduler Fallback> class llm_scheduler {
 public:
     /// `vocabulary`: the motions the database has (its contents' descriptions).
@@ -131,49 +235,13 @@ public:
         : transport_(std::move(transport)), vocabulary_(std::move(vocabulary)), fallback_(&fallback), options_(std::move(options)) {}
 
     action_schedule schedule(std::string_view story, const scene& sc) const {
-        nlohmann::json messages = nlohmann::json::array();
-        messages.push_back({{"role", "system"}, {"content", system_prompt(sc)}});
-        messages.push_back({{"role", "user"}, {"content", std::string(story)}});
-        std::string why;
-        for (int attempt = 0; attempt < std::max(1, options_.max_tries); ++attempt) {
-            nlohmann::json body = {{"model", options_.model}, {"messages", messages}, {"temperature", options_.temperature}};
-            const chat_answer answer = detail::answer_of(transport_(body.dump()));
-            if (!answer.content) {   // the endpoint failed: asking again would wait again
-                why = answer.error;
-                break;
-            }
-            try {
-                action_schedule s = parse_llm_schedule(*answer.content, sc);
-                if (attempt > 0) s.warnings.push_back("the LLM's first answer was invalid (" + why + "); its second was used");
-                return s;
-            } catch (const s2m::error& e) {
-                why = e.what();
-                messages.push_back({{"role", "assistant"}, {"content", *answer.content}});
-                messages.push_back({{"role", "user"},
-                                    {"content", "That answer is invalid: " + why +
-                                                    ". Answer again with only the JSON object, in the same schema."}});
-            }
-        }
-        action_schedule s = fallback_->schedule(story, sc);
-        s.warnings.insert(s.warnings.begin(), "LLM scheduler failed (" + why + "): the rule-based scheduler made this schedule");
-        return s;
+        llm_conversation c(system_prompt(sc), story, sc, options_);
+        while (!c.done()) c.on_reply(transport_(c.next_request()));
+        return c.finish(*fallback_);
     }
 
     /// The instructions: the schema, the scene's locations and the motion vocabulary.
-    std::string system_prompt(const scene& sc) const {
-        std::string locations, motions;
-        for (const auto& l : sc.locations) locations += (locations.empty() ? "" : ", ") + l.name;
-        for (const auto& v : vocabulary_) motions += "\n- " + v;
-        return "You schedule the actions of one character (a group acting together counts as one) in a story. "
-               "List, in the order they happen, only what the character does with its body; skip descriptions "
-               "of the world, feelings and thoughts. Answer with only a JSON object: "
-               "{\"actions\": [{\"text\": \"short action phrase, verb first, with its manner words, e.g. "
-               "'walk slowly' or 'wave goodbye with both hands'\", \"location\": \"one of the scene's locations, "
-               "or null for where the character already is\", \"duration\": seconds as a number, or null when "
-               "the story does not say}]}. A movement to a place is one action with that location. "
-               "The scene's locations: " +
-               locations + ". The motions the character can perform:" + motions;
-    }
+    std::string system_prompt(const scene& sc) const { return llm_system_prompt(sc, vocabulary_); }
 
 private:
     Transport transport_;
