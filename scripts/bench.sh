@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the benchmarks (Release, bench/) and runs them, one thread, printing Google Benchmark's
 # table (pass --benchmark_format=json for JSON). Not part of CI.
-#   scripts/bench.sh [bench_bvh|bench_match|...] [google-benchmark flags]
+#   scripts/bench.sh [bench_bvh|bench_match|bench_retrieve|...] [google-benchmark flags]
 # NATIVE=1 builds for this CPU (-DS2M_NATIVE_ARCH=ON: AVX on x86) in build-native/ instead of the
 # portable baseline in build/.
 set -euo pipefail
