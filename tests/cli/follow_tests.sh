@@ -29,8 +29,13 @@ PY
   # --start and --text.
   "$s2m" follow --trajectory "$work/t.json" --start dataset-1_walk_normal_001:5 --text "walk proudly" --out "$work/o3.bvh" \
     --report "$work/r3.json" || fail "follow --start --text failed"
-  python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert {s['style'] for s in r['segments'][1:]} <= {'proud'}, r['segments']" \
-    "$work/r3.json" || fail "--text 'walk proudly' did not choose proud takes"
+  # The default database has two proud walks, both straight: turning takes of other styles are added
+  # so the bend can be followed, and the proud ones are preferred: most frames are proud.
+  python3 -c "
+import json, sys
+r = json.load(open(sys.argv[1]))
+proud = sum(s['end_frame'] - s['start_frame'] for s in r['segments'] if s['style'] == 'proud')
+assert proud * 2 > r['frame_count'], r['segments']" "$work/r3.json" || fail "--text 'walk proudly' did not prefer proud takes"
   ;;
 follow_errors)
   printf '{"points": [[0, 0, 0], [0, 1, 1]]}' >"$work/bad.json"

@@ -27,7 +27,9 @@ TEST_CASE("trajectory: bad input names the JSON pointer") {
         {R"({"points": [[0, 0, 1e9]]})", "t.json: /points/0/2: must be a number between"},
         {R"({"points": [[0, 0, 0],)", "t.json:1: invalid JSON"},
     };
-    for (const auto& [text, want] : cases) {
+    for (const auto& c : cases) {
+        const char* text = c.first;   // not a structured binding: clang 14 cannot capture one in a lambda
+        const char* want = c.second;
         CAPTURE(text);
         CHECK_THROWS_WITH_AS(parse_trajectory(text, "t.json"), doctest::Contains(want), s2m::error);
     }

@@ -75,13 +75,18 @@ registered add_follow(CLI::App& app) {
         std::vector<std::string> warnings;
         std::vector<std::uint32_t> candidates = locomotion_clips(db);
         if (candidates.empty()) throw s2m::error(o->db.empty() ? "default.s2mdb" : o->db, "the database has no forward-locomotion clips (walk, run, dash)");
-        if (!o->text.empty()) candidates = narrow_by_text(db, o->text, warnings);
+        std::vector<std::uint32_t> preferred;
+        if (!o->text.empty()) {
+            auto choice = narrow_by_text(db, o->text, warnings);
+            candidates = std::move(choice.clips);
+            preferred = std::move(choice.preferred);
+        }
 
         const polyline_target target(traj.points);
         matching_options mo;
         mo.seed = o->seed;
         motion_matcher mm(db, mo);
-        mm.set_candidates(candidates);
+        mm.set_candidates(candidates, preferred);
         const target_sample start = target(0.0);
         const std::uint32_t first = o->start.empty() ? resting_frame(db, candidates) : parse_start(db, o->start);
         mm.start(first, character_frame<double>{start.position, start.facing});

@@ -16,8 +16,8 @@
 
 namespace s2m::cli {
 
-inline std::vector<std::uint32_t> narrow_by_text(const motion_database& db, const std::string& text,
-                                                 std::vector<std::string>& warnings) {
+inline locomotion_choice narrow_by_text(const motion_database& db, const std::string& text,
+                                        std::vector<std::string>& warnings) {
     const lexicon lex = lexicon::load(data_file("lexicon.s2mlex"));
     const lexical_encoder enc(lex);
     const text_matcher match(enc, db);
@@ -25,7 +25,7 @@ inline std::vector<std::uint32_t> narrow_by_text(const motion_database& db, cons
     if (!c.matched)
         warnings.push_back("--text '" + text + "' fits no locomotion clip (best similarity " +
                            std::to_string(c.best_similarity) + "): following with every locomotion clip");
-    return c.clips;
+    return c;
 }
 
 }  // namespace s2m::cli

@@ -62,6 +62,9 @@ inline std::vector<float> clip_speeds(const motion_database& db) {
 
 struct locomotion_choice {
     std::vector<std::uint32_t> clips;
+    /// The clips of the manners and styles the text named best (before the set was widened to
+    /// min_clips): motion matching prefers them (motion_matcher::set_candidates).
+    std::vector<std::uint32_t> preferred;
     bool matched = true;           ///< false: the text fitted no locomotion clip (all are kept)
     float best_similarity = 0;
 };
@@ -97,6 +100,7 @@ inline locomotion_choice choose_locomotion(const motion_database& db, std::span<
             const auto& l = db.clips[c].labels;
             if (contains(families, family(l.content)) && contains(styles, l.style)) out.clips.push_back(c);
         }
+        if (ratio == o.keep_ratio) out.preferred = out.clips;
         if (out.clips.size() >= o.min_clips || n >= std::min(ranked.size(), o.k1) || ratio <= 0.05f) {
             if (speeds.size() == db.clips.size() && speed > 0) {
                 const auto fits = [&](std::uint32_t c) {

@@ -1,7 +1,7 @@
 // Auto-regressive motion matching (the paper's section 3.2, after Clavet 2016 and Holden et al. 2020):
 // the character plays a database clip frame by frame; every few frames the current pose's features
 // and the desired future trajectory form a query, the nearest candidate frames are found with the
-// match/ index, and when one beats carrying on, the character jumps there (one of the top-K2, drawn
+// match/ indices (a box tree for large candidate sets, a SIMD scan for small ones), and when one beats carrying on, the character jumps there (one of the top-K2, drawn
 // with the seed) and inertialisation hides the jump.
 //
 //   s2m::motion_matcher mm(db);
@@ -35,10 +35,12 @@
 #include <s2m/core/error.hpp>
 #include <s2m/db/motion_database.hpp>
 #include <s2m/match/box_tree.hpp>
+#include <s2m/match/brute_force.hpp>
 #include <s2m/match/knn_result.hpp>
 #include <s2m/match/points.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <concepts>
 #include <cstdint>
@@ -79,6 +81,13 @@ struct matching_options {
     /// lower_body 1, upper_body 0.5, trajectory 3 (others 1), tuned on the follow evaluation: the
     /// trajectory must win over pose continuity for the character to keep to its path.
     std::vector<float> group_weights;
+    /// Candidate sets of at least this many frames are indexed in a box tree, smaller ones scanned.
+    /// Measured (bench_retrieve): a box tree takes about 10 ms to build over 2,400 frames and saves
+    /// 17 us per search over a scan, so it pays only after some 600 searches (200 s of one action);
+    /// over 120,000 frames it is 3x faster per search and a long follow amortises its build.
+    std::size_t tree_min_frames = 40'000;
+    /// Cost multiplier of preferred clips' frames (set_candidates).
+    float preferred_scale = 0.6f;
     std::uint64_t seed = 0;
 };
 
@@ -134,18 +143,29 @@ public:
     const motion_database& database() const noexcept { return *db_; }
     const matching_options& options() const noexcept { return opt_; }
 
-    /// The clips searched from now on. Each distinct set is indexed once and kept.
-    void set_candidates(std::span<const std::uint32_t> clips) {
-        std::vector<std::uint32_t> key(clips.begin(), clips.end());
-        std::sort(key.begin(), key.end());
-        key.erase(std::unique(key.begin(), key.end()), key.end());
+    /// The clips searched from now on. Each distinct set is indexed once and kept. Frames of the
+    /// `preferred` clips (a subset: say, the style the text asked for, when other styles were added
+    /// so that the path can be followed) cost `preferred_scale` times their feature distance.
+    void set_candidates(std::span<const std::uint32_t> clips, std::span<const std::uint32_t> preferred = {}) {
+        auto sorted = [](std::span<const std::uint32_t> v) {
+            std::vector<std::uint32_t> k(v.begin(), v.end());
+            std::sort(k.begin(), k.end());
+            k.erase(std::unique(k.begin(), k.end()), k.end());
+            return k;
+        };
+        std::vector<std::uint32_t> key = sorted(clips);
         if (key.empty()) throw error("motion_matcher", "no candidate clips");
         for (auto c : key)
             if (c >= db_->clips.size()) throw error("motion_matcher", "candidate clip " + std::to_string(c) + " out of range");
+        const std::vector<std::uint32_t> pref = sorted(preferred);
+        const std::size_t n_clips = key.size();
+        key.push_back(0xffffffffu);   // separates the preferred clips in the cache key
+        key.insert(key.end(), pref.begin(), pref.end());
         auto it = indices_.find(key);
-        if (it == indices_.end()) it = indices_.emplace(key, build_index(key)).first;
+        if (it == indices_.end())
+            it = indices_.emplace(key, build_index(std::span(key).first(n_clips), pref)).first;
         index_ = it->second.get();
-        index_->tree.prepare(result_, opt_.top_k * 8);
+        index_->prepare(result_, opt_.top_k * 8);
         force_search_ = true;
         hold_ = false;
     }
@@ -320,10 +340,19 @@ private:
     struct candidate_index {
         std::vector<std::uint32_t> frames;   // global frame of each indexed row
         std::vector<float> rows;
+        bool use_tree = false;
         match::box_tree<> tree;
+        match::brute_force<> scan;           // reads `rows` in place
+        std::vector<float> scale;            // cost multiplier per indexed row (preferred clips < 1)
+
+        void prepare(match::knn_result& r, std::size_t k) const { use_tree ? tree.prepare(r, k) : scan.prepare(r, k); }
+        template <class Excluded> void knn(std::span<const float> q, std::size_t k, match::knn_result& r, Excluded& ex) const {
+            if (use_tree) tree.knn(q, k, r, ex);
+            else scan.knn(q, k, r, ex);
+        }
     };
 
-    std::unique_ptr<candidate_index> build_index(std::span<const std::uint32_t> clips) const {
+    std::unique_ptr<candidate_index> build_index(std::span<const std::uint32_t> clips, std::span<const std::uint32_t> preferred) const {
         auto ix = std::make_unique<candidate_index>();
         const std::size_t d = db_->feature_dimension();
         const std::uint32_t tail = db_->layout.horizon() + 1;
@@ -331,7 +360,11 @@ private:
             const auto& info = db_->clips[c];
             // Frames too near the end cannot be played until the next search: never land there.
             const std::uint32_t end = info.frame_count > tail ? info.end_frame() - tail : info.first_frame;
-            for (std::uint32_t f = info.first_frame; f < end; ++f) ix->frames.push_back(f);
+            const bool pref = std::binary_search(preferred.begin(), preferred.end(), c);
+            for (std::uint32_t f = info.first_frame; f < end; ++f) {
+                ix->frames.push_back(f);
+                ix->scale.push_back(pref ? opt_.preferred_scale : 1.0f);
+            }
         }
         if (ix->frames.empty()) throw error("motion_matcher", "the candidate clips are all shorter than the trajectory horizon");
         ix->rows.resize(ix->frames.size() * d);
@@ -339,7 +372,9 @@ private:
             const auto row = db_->normalized_row(ix->frames[i]);
             std::copy(row.begin(), row.end(), ix->rows.begin() + std::ptrdiff_t(i * d));
         }
-        ix->tree = match::box_tree<>(match::dense_points<>(ix->rows, d), weights_);
+        ix->use_tree = ix->frames.size() >= opt_.tree_min_frames;
+        if (ix->use_tree) ix->tree = match::box_tree<>(match::dense_points<>(ix->rows, d), weights_);
+        else ix->scan = match::brute_force<>(match::dense_points<>(ix->rows, d), weights_);
         return ix;
     }
 
@@ -426,32 +461,40 @@ private:
             const std::uint32_t f = ix.frames[i];
             return (f > playing ? f - playing : playing - f) <= radius;
         };
-        ix.tree.knn(query_, opt_.top_k * 8, result_, excluded);
+        ix.knn(query_, opt_.top_k * 8, result_, excluded);
         if (result_.empty()) return std::nullopt;
+        // Costs: distance times the row's preference scale, ascending (a stable re-rank of the few
+        // neighbours found; ties keep the index's order).
+        const std::size_t found = std::min<std::size_t>(result_.size(), 64);
+        std::array<std::pair<float, std::uint32_t>, 64> cost;
+        for (std::size_t i = 0; i < found; ++i)
+            cost[i] = {result_[i].distance2 * ix.scale[result_[i].index], result_[i].index};
+        std::stable_sort(cost.begin(), cost.begin() + std::ptrdiff_t(found),
+                         [](const auto& a, const auto& b) { return a.first < b.first; });
         // The best frame of each of the first K2 distinct clips.
         std::size_t picks[64];
         std::size_t n_picks = 0;
-        for (std::size_t i = 0; i < result_.size() && n_picks < std::min<std::size_t>(opt_.top_k, 64); ++i) {
-            const auto c = db_->clip_of(ix.frames[result_[i].index]);
+        for (std::size_t i = 0; i < found && n_picks < std::min<std::size_t>(opt_.top_k, 64); ++i) {
+            const auto c = db_->clip_of(ix.frames[cost[i].second]);
             bool seen = false;
-            for (std::size_t p = 0; p < n_picks; ++p) seen |= db_->clip_of(ix.frames[result_[picks[p]].index]) == c;
+            for (std::size_t p = 0; p < n_picks; ++p) seen |= db_->clip_of(ix.frames[cost[picks[p]].second]) == c;
             if (!seen) picks[n_picks++] = i;
         }
-        if (next && is_candidate(*next)) {
-            // Jump only to frames clearly better than carrying on: every jump costs some foot sliding.
-            const float bar = distance2(db_->normalized_row(*next)) * float(1.0 - opt_.switch_margin);
-            while (n_picks > 0 && result_[picks[n_picks - 1]].distance2 >= bar) --n_picks;
-            if (n_picks == 0) return std::nullopt;
+        if (next) {
+            const auto at = std::lower_bound(ix.frames.begin(), ix.frames.end(), *next);
+            if (at != ix.frames.end() && *at == *next) {
+                // Jump only to frames clearly better than carrying on: every jump costs some foot sliding.
+                const float carry_on = distance2(db_->normalized_row(*next)) * ix.scale[std::size_t(at - ix.frames.begin())];
+                const float bar = carry_on * float(1.0 - opt_.switch_margin);
+                while (n_picks > 0 && cost[picks[n_picks - 1]].first >= bar) --n_picks;
+                if (n_picks == 0) return std::nullopt;
+            }
         }
         const std::size_t chosen = picks[n_picks > 1 ? std::uniform_int_distribution<std::size_t>(0, n_picks - 1)(rng_) : 0];
-        last_cost_ = result_[chosen].distance2;
-        return ix.frames[result_[chosen].index];
+        last_cost_ = cost[chosen].first;
+        return ix.frames[cost[chosen].second];
     }
 
-    bool is_candidate(std::uint32_t f) const {
-        const auto& fr = index_->frames;
-        return std::binary_search(fr.begin(), fr.end(), f);
-    }
     float distance2(std::span<const float> row) const noexcept {
         float s = 0;
         for (std::size_t k = 0; k < row.size(); ++k) {

@@ -35,6 +35,7 @@ namespace s2m {
 
 struct action_candidates {
     std::vector<std::uint32_t> move;   ///< locomotion clips for the action's moving spans
+    std::vector<std::uint32_t> move_preferred;   ///< of those, the ones the text named best
     std::vector<std::uint32_t> act;    ///< clips for its in-place span (non-locomotion actions)
     bool matched = true;               ///< false: no clip fits the text; the character stands
     float similarity = 0;              ///< best text similarity
@@ -79,6 +80,7 @@ std::vector<action_candidates> plan_candidates(const motion_database& db, const 
             const auto choice = o.match_speed ? choose_locomotion(db, scores, o.locomotion, speeds, a.speed.typical)
                                               : choose_locomotion(db, scores, o.locomotion);
             c.move = choice.clips;
+            c.move_preferred = choice.preferred;
             c.similarity = choice.best_similarity;
         } else {
             const auto set = select_candidates(db, top_k(scores, o.candidates.k1), o.candidates);
@@ -132,13 +134,18 @@ void retrieve_timeline(motion_matcher& mm, const schedule::timeline& tl, std::sp
         const auto& c = cands[std::min(s.action, cands.size() - 1)];
         return s.moving || c.act.empty() ? c.move : c.act;
     };
+    auto preferred_for = [&](const schedule::timeline_sample& s) -> std::span<const std::uint32_t> {
+        const auto& c = cands[std::min(s.action, cands.size() - 1)];
+        if (s.moving || c.act.empty()) return c.move_preferred;
+        return {};
+    };
     // An in-place action with no motion stands: the stillest frame of its walking clips, held.
     auto standing = [&](const schedule::timeline_sample& s) {
         return !s.moving && !cands[std::min(s.action, cands.size() - 1)].matched;
     };
     const auto first = tl.at(0.0);
     const std::vector<std::uint32_t>* current = &set_for(first);
-    mm.set_candidates(*current);
+    mm.set_candidates(*current, preferred_for(first));
     if (standing(first)) mm.hold(resting_frame(mm.database(), *current));
     const target_sample t0 = target(0.0);
     mm.start(resting_frame(mm.database(), *current), character_frame<double>{t0.position, t0.facing});
@@ -150,7 +157,7 @@ void retrieve_timeline(motion_matcher& mm, const schedule::timeline& tl, std::sp
         const auto& want = set_for(s);
         if (&want != current) {
             current = &want;
-            mm.set_candidates(want);
+            mm.set_candidates(want, preferred_for(s));
             if (standing(s)) mm.hold(resting_frame(mm.database(), want));
         }
         const auto& info = mm.advance(target, p);
