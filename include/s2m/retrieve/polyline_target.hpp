@@ -1,7 +1,7 @@
 // A trajectory_target from timed points (a `follow` trajectory file, an evaluation shape): the
 // position is interpolated linearly in time and held after the last point; the facing is the
 // direction of travel over a window of +-`facing_window` seconds (so a corner turns the character
-// before it reaches it and a gait's sway does not), held while the target stands still.
+// before it reaches it), held while the target stands still.
 #pragma once
 
 #include <s2m/core/error.hpp>
@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace s2m {
@@ -40,12 +41,15 @@ public:
         return {a.x + (b.x - a.x) * u, a.z + (b.z - a.z) * u};
     }
 
-    /// The direction of travel around t; standing still, the last direction travelled.
+    /// The direction of travel around t; standing still, the direction of the last segment that
+    /// moved before t (so a long stop costs one walk back over its points, not over its time).
     vec2d facing(double t) const {
-        for (double back = 0; back <= t + window_; back += window_) {
-            const double u = t - back;
-            const vec2d d = position(u + window_) - position(std::max(0.0, u - window_));
-            if (d.norm() > 1e-3) return d.normalized();
+        const vec2d d = position(t + window_) - position(std::max(0.0, t - window_));
+        if (d.norm() > 1e-3) return d.normalized();
+        const auto after = std::upper_bound(pts_.begin(), pts_.end(), t, [](double v, const timed_point& p) { return v < p.t; });
+        for (auto k = std::size_t(std::min(after - pts_.begin(), std::ptrdiff_t(pts_.size()) - 1)); k >= 1; --k) {
+            const vec2d seg(pts_[k].x - pts_[k - 1].x, pts_[k].z - pts_[k - 1].z);
+            if (seg.norm() > 1e-6) return seg.normalized();
         }
         return first_facing_ ? *first_facing_ : start_facing_;
     }
