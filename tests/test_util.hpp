@@ -12,6 +12,10 @@ inline std::filesystem::path fixture(const std::string& relative) {
     return std::filesystem::path(S2M_FIXTURES_DIR) / relative;
 }
 inline std::filesystem::path shared_dir() { return S2M_SHARED_DIR; }
+/// A committed file of the repository's data/ folder (the default database, the lexicon, ...).
+inline std::filesystem::path repo_data(const std::string& name) {
+    return std::filesystem::path(S2M_FIXTURES_DIR).parent_path().parent_path() / "data" / name;
+}
 
 /// The unpacked takes of Bandai archive dsN (by the unpack_dsN ctest fixture), or empty when not
 /// available.

@@ -64,16 +64,7 @@ s2m::scene scene_of(const val& scene_json) {
 }
 
 /// The schedule as `s2m schedule` prints it: the actions and every warning, unmatched actions included.
-std::string schedule_json(const s2m::action_schedule& s) {
-    auto j = to_json(s);
-    j["warnings"] = s.warnings;
-    for (std::size_t i = 0; i < s.actions.size(); ++i)
-        if (s.actions[i].unmatched)
-            j["warnings"].push_back("action " + std::to_string(i) + " '" + s.actions[i].text +
-                                    "': no motion of the database matches it");
-    if (s.actions.empty()) j["warnings"].push_back("the story describes no action of the character");
-    return j.dump();
-}
+std::string schedule_json(const s2m::action_schedule& s) { return s2m::to_json_with_warnings(s).dump(); }
 
 val load_lexicon(const std::string& bytes) {
     auto& sh = shared();

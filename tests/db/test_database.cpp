@@ -196,7 +196,7 @@ TEST_CASE("a valid checksum over inconsistent metadata is still an error with th
 }
 
 TEST_CASE("the default database loads and covers all 24 contents and 19 styles of the Bandai data") {
-    const auto path = std::filesystem::path(S2M_FIXTURES_DIR).parent_path().parent_path() / "data" / "default.s2mdb";
+    const auto path = test::repo_data("default.s2mdb");
     REQUIRE(std::filesystem::exists(path));
     const motion_database db = load_database_file(path);
     std::set<std::string> contents, styles;

@@ -10,6 +10,8 @@
 
 #include "match_check.hpp"
 
+#include "../test_util.hpp"
+
 #include <doctest/doctest.h>
 
 #include <filesystem>
@@ -19,8 +21,7 @@ using namespace s2m;
 namespace {
 
 const motion_database& default_db() {
-    static const motion_database db = load_database_file(
-        std::filesystem::path(S2M_FIXTURES_DIR).parent_path().parent_path() / "data" / "default.s2mdb");
+    static const motion_database db = load_database_file(test::repo_data("default.s2mdb"));
     return db;
 }
 

@@ -5,19 +5,17 @@
 #include <s2m/text/lexical_encoder.hpp>
 #include <s2m/text/lexicon.hpp>
 
+#include "../test_util.hpp"
+
 #include <doctest/doctest.h>
 
 #include <filesystem>
 
 using namespace s2m;
 
-namespace {
-std::filesystem::path data_dir() { return std::filesystem::path(S2M_FIXTURES_DIR).parent_path().parent_path() / "data"; }
-}  // namespace
-
 TEST_CASE("candidates: a known motion keeps its clips, an unknown one is reported") {
-    static const motion_database db = load_database_file(data_dir() / "default.s2mdb");
-    const lexicon lex = lexicon::load(data_dir() / "lexicon.s2mlex");
+    static const motion_database db = load_database_file(test::repo_data("default.s2mdb"));
+    const lexicon lex = lexicon::load(test::repo_data("lexicon.s2mlex"));
     const lexical_encoder enc(lex);
     const text_matcher match(enc, db);
 
@@ -37,7 +35,7 @@ TEST_CASE("candidates: a known motion keeps its clips, an unknown one is reporte
 }
 
 TEST_CASE("candidates: a clip far from the others is removed as an outlier") {
-    static const motion_database db = load_database_file(data_dir() / "default.s2mdb");
+    static const motion_database db = load_database_file(test::repo_data("default.s2mdb"));
     // Twelve walking clips and one bow, all with the same (made-up) text similarity.
     std::vector<clip_similarity> ranked;
     std::size_t bow = 0;

@@ -6,6 +6,8 @@
 #include <s2m/retrieve/follow.hpp>
 #include <s2m/retrieve/polyline_target.hpp>
 
+#include "../test_util.hpp"
+
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -15,8 +17,7 @@ using namespace s2m;
 
 namespace {
 const motion_database& default_db() {
-    static const motion_database db = load_database_file(
-        std::filesystem::path(S2M_FIXTURES_DIR).parent_path().parent_path() / "data" / "default.s2mdb");
+    static const motion_database db = load_database_file(test::repo_data("default.s2mdb"));
     return db;
 }
 std::uint32_t clip_named(const motion_database& db, const std::string& content, std::uint32_t min_frames) {

@@ -22,9 +22,7 @@ using namespace s2m;
 
 namespace {
 
-std::filesystem::path data(const char* name) {
-    return std::filesystem::path(S2M_FIXTURES_DIR).parent_path().parent_path() / "data" / name;
-}
+std::filesystem::path data(const char* name) { return test::repo_data(name); }
 const lexicon& lex() {
     static const lexicon l = lexicon::load(data("lexicon.s2mlex"));
     return l;

@@ -12,6 +12,8 @@
 #include <s2m/schedule/rule_scheduler.hpp>
 #include <s2m/text/lexical_encoder.hpp>
 
+#include "../test_util.hpp"
+
 #include <doctest/doctest.h>
 
 #include <filesystem>
@@ -20,13 +22,9 @@
 
 using namespace s2m;
 
-namespace {
-std::filesystem::path data_dir() { return std::filesystem::path(S2M_FIXTURES_DIR).parent_path().parent_path() / "data"; }
-}  // namespace
-
 TEST_CASE("timeline retrieval: the default story acts out its schedule") {
-    const motion_database db = load_database_file(data_dir() / "default.s2mdb");
-    const lexicon lex = lexicon::load(data_dir() / "lexicon.s2mlex");
+    const motion_database db = load_database_file(test::repo_data("default.s2mdb"));
+    const lexicon lex = lexicon::load(test::repo_data("lexicon.s2mlex"));
     std::vector<std::string> vocabulary;
     for (const auto& [content, meaning] : bandai::content_meanings) vocabulary.emplace_back(meaning);
     const schedule::rule_scheduler rules(lex, vocabulary);

@@ -4,6 +4,8 @@
 #include <s2m/schedule/llm_scheduler.hpp>
 #include <s2m/schedule/rule_scheduler.hpp>
 
+#include "../test_util.hpp"
+
 #include <doctest/doctest.h>
 
 #include <filesystem>
@@ -16,7 +18,7 @@ namespace {
 
 const lexicon& lex() {
     static const lexicon l =
-        lexicon::load(std::filesystem::path(S2M_FIXTURES_DIR).parent_path().parent_path() / "data" / "lexicon.s2mlex");
+        lexicon::load(test::repo_data("lexicon.s2mlex"));
     return l;
 }
 const std::vector<std::string>& vocabulary() {

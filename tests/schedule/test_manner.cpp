@@ -3,6 +3,8 @@
 #include <s2m/db/database_file.hpp>
 #include <s2m/schedule/plan.hpp>
 
+#include "../test_util.hpp"
+
 #include <doctest/doctest.h>
 
 #include <filesystem>
@@ -11,9 +13,7 @@ using namespace s2m;
 
 namespace {
 
-std::filesystem::path data(const char* name) {
-    return std::filesystem::path(S2M_FIXTURES_DIR).parent_path().parent_path() / "data" / name;
-}
+std::filesystem::path data(const char* name) { return test::repo_data(name); }
 const lexicon& lex() {
     static const lexicon l = lexicon::load(data("lexicon.s2mlex"));
     return l;

@@ -22,7 +22,7 @@ using strings = std::vector<std::string>;
 namespace {
 
 std::filesystem::path lexicon_path() {
-    return std::filesystem::path(S2M_FIXTURES_DIR).parent_path().parent_path() / "data" / "lexicon.s2mlex";
+    return test::repo_data("lexicon.s2mlex");
 }
 
 const lexicon& lex() {

@@ -10,6 +10,8 @@
 
 namespace s2m::cli {
 
+double round4(double v) { return std::round(v * 1e4) / 1e4; }
+
 bool parse_number(std::string_view s, double& v) {
     const auto b = s.find_first_not_of(" \t");
     if (b == std::string_view::npos) return false;

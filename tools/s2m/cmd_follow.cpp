@@ -30,7 +30,6 @@
 namespace s2m::cli {
 
 namespace {
-double round4(double v) { return std::round(v * 1e4) / 1e4; }
 
 /// "CLIP:FRAME": a clip name (or index) of the database and a frame of it.
 std::uint32_t parse_start(const motion_database& db, const std::string& s) {

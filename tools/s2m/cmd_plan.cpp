@@ -23,7 +23,6 @@
 namespace s2m::cli {
 
 namespace {
-double round4(double v) { return std::round(v * 1e4) / 1e4; }
 nlohmann::ordered_json xz(path::vec2 p) { return nlohmann::ordered_json::array({round4(p.x), round4(p.z)}); }
 double parse_positive(const std::string& option, const std::string& v, double lo, double hi) {
     double x = 0;

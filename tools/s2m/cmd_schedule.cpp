@@ -60,14 +60,7 @@ registered add_schedule(CLI::App& app) {
             const schedule::llm_scheduler llm(http_transport{o->llm, timeout}, vocabulary, rules, lo);
             s = llm.schedule(story, sc);
         }
-        auto j = to_json(s);
-        j["warnings"] = s.warnings;
-        for (std::size_t i = 0; i < s.actions.size(); ++i)
-            if (s.actions[i].unmatched)
-                j["warnings"].push_back("action " + std::to_string(i) + " '" + s.actions[i].text +
-                                        "': no motion of the database matches it");
-        if (s.actions.empty()) j["warnings"].push_back("the story describes no action of the character");
-        std::printf("%s\n", j.dump().c_str());
+        std::printf("%s\n", to_json_with_warnings(s).dump().c_str());
         return 0;
     }};
 }

@@ -27,6 +27,8 @@ registered add_follow(CLI::App& app);
 
 /// A finite number, surrounding blanks and a leading '+' allowed; false for anything else.
 bool parse_number(std::string_view s, double& v);
+/// v rounded to 4 decimals, for JSON output.
+double round4(double v);
 /// The text of a file, or of standard input for "-".
 std::string read_input(const std::string& path);
 

@@ -92,4 +92,17 @@ inline nlohmann::ordered_json to_json(const action_schedule& s) {
     return out;
 }
 
+/// What `s2m schedule` prints: the schedule and its warnings, with one for every action that has no
+/// motion in the database and one when the story gave no action at all.
+inline nlohmann::ordered_json to_json_with_warnings(const action_schedule& s) {
+    auto j = to_json(s);
+    j["warnings"] = s.warnings;
+    for (std::size_t i = 0; i < s.actions.size(); ++i)
+        if (s.actions[i].unmatched)
+            j["warnings"].push_back("action " + std::to_string(i) + " '" + s.actions[i].text +
+                                    "': no motion of the database matches it");
+    if (s.actions.empty()) j["warnings"].push_back("the story describes no action of the character");
+    return j;
+}
+
 }  // namespace s2m

@@ -177,7 +177,6 @@ public:
         seeded_ = false;
         world_ = at;
         time_ = 0;
-        frame_index_ = 0;
         since_search_ = 0;
         force_search_ = true;
         inert_.clear();
@@ -250,7 +249,6 @@ public:
         world_.position += world_vector(step);
         world_.facing = rotate(world_.facing, turn);
         time_ += dt_;
-        ++frame_index_;
         ++since_search_;
 
         correct_root(target, next);
@@ -284,7 +282,6 @@ private:
         const std::uint32_t next = hold_frame_;
         const bool jumped = next != current_;
         time_ += dt_;
-        ++frame_index_;
         correct_root(target, next);
         const std::uint32_t c0 = db_->clips[db_->clip_of(next)].first_frame;
         const std::uint32_t a = next > c0 ? next - 1 : next, b = next > c0 ? next : next + 1;
@@ -519,7 +516,6 @@ private:
     bool seeded_ = false, force_search_ = true;
     character_frame<double> world_;
     double time_ = 0;
-    std::size_t frame_index_ = 0;
     std::uint32_t since_search_ = 0;
     float last_cost_ = 0;
     matched_frame info_;

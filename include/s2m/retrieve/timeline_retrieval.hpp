@@ -95,7 +95,7 @@ std::vector<action_candidates> plan_candidates(const motion_database& db, const 
             } else {
                 c.matched = false;
                 c.warning = "no motion matches '" + a.text + "' (" + set.warning + "): standing instead";
-                c.similarity = top_k(scores, 1).empty() ? 0.0f : top_k(scores, 1).front().similarity;
+                c.similarity = scores.empty() ? 0.0f : *std::max_element(scores.begin(), scores.end());
             }
             c.move = detail::walks_in_styles(db, styles);
             if (!set.matched) c.act = c.move;
