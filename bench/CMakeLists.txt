@@ -15,3 +15,6 @@ s2m_add_benchmark(bench_match)
 find_package(nanoflann CONFIG REQUIRED)
 target_link_libraries(bench_match PRIVATE nanoflann::nanoflann)
 s2m_add_benchmark(bench_retrieve)
+s2m_add_benchmark(bench_nn)
+# Eigen 3.4's AVX-512 transposes trip GCC 12's -Wmaybe-uninitialized (_mm512_undefined_ps).
+target_compile_options(bench_nn PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)

@@ -1,0 +1,262 @@
+#!/usr/bin/python3
+"""The Progressive Mask Transformer (Story-to-Motion, appendix A) in PyTorch: the reference that
+include/s2m/nn/progressive_mask_transformer.hpp reproduces, the weights-file writer and the ONNX
+export. Runs on torch 1.13 (Debian 12) and torch 2.x.
+
+A window is T frames of D_in = S + 1 values: a frame's state (S values) and a last column that is 1
+for a frame to generate and 0 for a known frame. See the C++ header for the whole definition; the two
+must stay the same network.
+
+  /usr/bin/python3 tools/train/model.py --random d256_l6 --out build/nn/d256_l6   # random weights: .safetensors + .onnx
+"""
+import argparse
+import json
+import math
+import struct
+import sys
+
+import torch
+from torch import nn
+
+HIDDEN_LOGIT = -1e9  # masked attention logits: exp() gives exactly 0 without infinities
+
+
+class Attention(nn.Module):
+    def __init__(self, d_model, heads):
+        super().__init__()
+        self.heads = heads
+        self.qkv = nn.Linear(d_model, 3 * d_model)
+        self.out = nn.Linear(d_model, d_model)
+
+    def forward(self, x, mask, rel_pos, rel_index):
+        # x [B, T, d]; mask [B, T, T] additive or None; rel_pos [2Tm-1, dh]; rel_index [T, T]
+        b, t, d = x.shape
+        dh = d // self.heads
+        q, k, v = self.qkv(x).split(d, dim=-1)
+        q = q.reshape(b, t, self.heads, dh).transpose(1, 2)  # [B, H, T, dh]
+        k = k.reshape(b, t, self.heads, dh).transpose(1, 2)
+        v = v.reshape(b, t, self.heads, dh).transpose(1, 2)
+        logits = torch.matmul(q, k.transpose(-1, -2))  # [B, H, T, T]
+        qr = torch.matmul(q, rel_pos.transpose(0, 1))  # [B, H, T, 2Tm-1]
+        logits = logits + torch.gather(qr, -1, rel_index.expand(b, self.heads, t, t))
+        logits = logits * (1.0 / math.sqrt(dh))
+        if mask is not None:
+            logits = logits + mask.unsqueeze(1)
+        p = torch.softmax(logits, dim=-1)
+        ctx = torch.matmul(p, v).transpose(1, 2).reshape(b, t, d)
+        return self.out(ctx)
+
+
+class Layer(nn.Module):
+    def __init__(self, d_model, heads, ffn):
+        super().__init__()
+        self.norm1 = nn.LayerNorm(d_model)
+        self.attn = Attention(d_model, heads)
+        self.norm2 = nn.LayerNorm(d_model)
+        self.ffn = nn.Sequential(nn.Linear(d_model, ffn), nn.ReLU(), nn.Linear(ffn, d_model))
+
+    def forward(self, h, mask, rel_pos, rel_index):
+        h = h + self.attn(self.norm1(h), mask, rel_pos, rel_index)
+        return h + self.ffn(self.norm2(h))
+
+
+def central_hidden(generate, step, steps):
+    """generate [B, T] bool -> hidden [B, T] bool: of each row's n frames to generate (in order), the
+    central n - floor(n * step / steps)."""
+    g = generate.long()
+    n = g.sum(dim=1, keepdim=True)
+    hide = n - torch.div(n * step, steps, rounding_mode="floor")
+    first = torch.div(n - hide, 2, rounding_mode="floor")
+    rank = torch.cumsum(g, dim=1) - 1
+    return generate & (rank >= first) & (rank < first + hide)
+
+
+def keyframe_distances(generate):
+    """generate [B, T] bool -> [B, T, 2] float: frames to the nearest known frame at or before and at or
+    after each frame (the window's edge where there is none)."""
+    b, t = generate.shape
+    idx = torch.arange(t).expand(b, t)
+    known = ~generate
+    prev = torch.where(known, idx, torch.zeros_like(idx))
+    prev = torch.cummax(prev, dim=1).values
+    nxt = torch.where(known, idx, torch.full_like(idx, t - 1))
+    nxt = torch.flip(torch.cummin(torch.flip(nxt, [1]), dim=1).values, [1])
+    return torch.stack([idx - prev, nxt - idx], dim=-1).float()
+
+
+def attention_masks(generate, steps):
+    """[steps, B, T, T]: mask s hides (as keys) the frames central_hidden(generate, s, steps) gives."""
+    b, t = generate.shape
+    out = []
+    for s in range(steps):
+        hidden = central_hidden(generate, s, steps)
+        m = torch.where(hidden, torch.tensor(HIDDEN_LOGIT), torch.tensor(0.0))  # [B, T] per key
+        out.append(m.unsqueeze(1).expand(b, t, t))
+    return torch.stack(out)
+
+
+class ProgressiveMaskTransformer(nn.Module):
+    def __init__(self, state_width, d_model=256, heads=8, layers=6, ffn=512, max_tokens=81, iterations=3,
+                 kpe_hidden=512, mask_schedule="iteration"):
+        super().__init__()
+        assert d_model % heads == 0 and mask_schedule in ("iteration", "layer", "none")
+        self.state_width, self.max_tokens, self.iterations = state_width, max_tokens, iterations
+        self.mask_schedule = mask_schedule
+        self.encoder = nn.Sequential(nn.Linear(state_width + 1, d_model), nn.PReLU(), nn.Linear(d_model, d_model))
+        self.kpe = nn.Sequential(nn.Linear(2, kpe_hidden), nn.PReLU(), nn.Linear(kpe_hidden, d_model))
+        self.step_embedding = nn.Parameter(torch.randn(iterations, d_model) * 0.02)
+        self.rel_pos = nn.Parameter(torch.randn(2 * max_tokens - 1, d_model // heads) * 0.02)
+        self.layers = nn.ModuleList([Layer(d_model, heads, ffn) for _ in range(layers)])
+        self.final_norm = nn.LayerNorm(d_model)
+        self.decoder = nn.Sequential(nn.Linear(d_model, d_model), nn.PReLU(), nn.Linear(d_model, state_width))
+
+    def rel_index(self, t):
+        i = torch.arange(t)
+        return (i.unsqueeze(0) - i.unsqueeze(1) + self.max_tokens - 1)  # [T, T]: j - i + Tm - 1
+
+    def masks_for(self, generate, passes):
+        if self.mask_schedule == "iteration":
+            return attention_masks(generate, passes)
+        if self.mask_schedule == "layer":
+            return attention_masks(generate, len(self.layers))
+        return None
+
+    def forward(self, x, kd=None, masks=None, passes=None, all_passes=False):
+        """x [B, T, S+1] -> [B, T, S] (or the list of every pass's output with all_passes). kd and
+        masks are computed from x's last column when not given (the ONNX export passes them in)."""
+        passes = passes or self.iterations
+        generate = x[..., -1] > 0.5
+        if kd is None:
+            kd = keyframe_distances(generate)
+        if masks is None:
+            masks = self.masks_for(generate, passes)
+        t = x.shape[1]
+        rel_index = self.rel_index(t)
+        cur, outs = x, []
+        gen = generate.unsqueeze(-1)
+        for it in range(passes):
+            h = self.encoder(cur) + self.kpe(kd) + self.step_embedding[it]
+            for l, layer in enumerate(self.layers):
+                m = None
+                if self.mask_schedule == "iteration":
+                    m = masks[it]
+                elif self.mask_schedule == "layer":
+                    m = masks[l]
+                h = layer(h, m, self.rel_pos, rel_index)
+            y = self.decoder(self.final_norm(h))
+            state = torch.where(gen, cur[..., :-1] + y, cur[..., :-1])
+            outs.append(state)
+            cur = torch.cat([state, x[..., -1:]], dim=-1)
+        return outs if all_passes else outs[-1]
+
+    def metadata(self):
+        return {"format": "s2m-pmt-1", "mask_schedule": self.mask_schedule}
+
+
+def write_safetensors(path, tensors, metadata=None):
+    """tensors: name -> float tensor. Same layout as the safetensors library (name order, F32, 8-byte
+    aligned header)."""
+    header, blobs, offset = {}, [], 0
+    if metadata:
+        header["__metadata__"] = {k: str(v) for k, v in metadata.items()}
+    for name in sorted(tensors):
+        t = tensors[name].detach().to(torch.float32).contiguous().cpu()
+        data = t.numpy().astype("<f4").tobytes()
+        header[name] = {"dtype": "F32", "shape": list(t.shape), "data_offsets": [offset, offset + len(data)]}
+        blobs.append(data)
+        offset += len(data)
+    h = json.dumps(header, separators=(",", ":")).encode()
+    h += b" " * ((8 - (8 + len(h)) % 8) % 8)
+    with open(path, "wb") as f:
+        f.write(struct.pack("<Q", len(h)))
+        f.write(h)
+        for b in blobs:
+            f.write(b)
+
+
+def read_safetensors(path):
+    with open(path, "rb") as f:
+        n = struct.unpack("<Q", f.read(8))[0]
+        header = json.loads(f.read(n))
+        data = f.read()
+    meta = header.pop("__metadata__", {})
+    out = {}
+    for name, e in header.items():
+        assert e["dtype"] == "F32", name
+        b, end = e["data_offsets"]
+        out[name] = torch.frombuffer(bytearray(data[b:end]), dtype=torch.float32).reshape(e["shape"])
+    return out, meta
+
+
+def save(model, path):
+    write_safetensors(path, model.state_dict(), model.metadata())
+
+
+def load(path):
+    tensors, meta = read_safetensors(path)
+    d = tensors["encoder.2.weight"].shape[0]
+    dh = tensors["rel_pos"].shape[1]
+    layers = 0
+    while f"layers.{layers}.norm1.weight" in tensors:
+        layers += 1
+    model = ProgressiveMaskTransformer(
+        state_width=tensors["decoder.2.weight"].shape[0], d_model=d, heads=d // dh, layers=layers,
+        ffn=tensors["layers.0.ffn.0.weight"].shape[0], max_tokens=(tensors["rel_pos"].shape[0] + 1) // 2,
+        iterations=tensors["step_embedding"].shape[0], kpe_hidden=tensors["kpe.0.weight"].shape[0],
+        mask_schedule=meta.get("mask_schedule", "iteration"))
+    model.load_state_dict(tensors)
+    return model
+
+
+class _Export(nn.Module):
+    def __init__(self, model, passes):
+        super().__init__()
+        self.model, self.passes = model, passes
+
+    def forward(self, x, kd, masks):
+        return self.model(x, kd, masks, passes=self.passes)
+
+
+def export_onnx(model, path, tokens=None, passes=None):
+    """ONNX (opset 17) with inputs x [1, T, S+1], kd [1, T, 2] and masks [P, 1, T, T] (P = passes, or
+    layers for the "layer" schedule): the window's bookkeeping stays outside the graph, as in C++."""
+    tokens = tokens or model.max_tokens
+    passes = passes or model.iterations
+    model.eval()
+    x = torch.randn(1, tokens, model.state_width + 1)
+    x[..., -1] = 0
+    x[:, 10:tokens - 1, -1] = 1
+    gen = x[..., -1] > 0.5
+    kd = keyframe_distances(gen)
+    masks = model.masks_for(gen, passes)
+    if masks is None:
+        masks = torch.zeros(passes, 1, tokens, tokens)
+    torch.onnx.export(_Export(model, passes), (x, kd, masks), path, opset_version=17,
+                      input_names=["x", "kd", "masks"], output_names=["y"], do_constant_folding=True)
+
+
+SIZES = {  # the benchmark's two sizes (issue: d_model / heads / layers / FFN)
+    "d256_l6": dict(d_model=256, heads=8, layers=6, ffn=512),
+    "d128_l4": dict(d_model=128, heads=4, layers=4, ffn=512),
+}
+BANDAI_STATE = 22 * 6 + 3 + 4  # 22 joints' 6D rotations, root position, four contacts
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--random", choices=sorted(SIZES), help="a network of this size with random weights")
+    ap.add_argument("--passes", type=int, nargs="*", default=[1, 3], help="ONNX exports to write, one per pass count")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out", required=True, help="output path without extension")
+    a = ap.parse_args()
+    torch.manual_seed(a.seed)
+    model = ProgressiveMaskTransformer(BANDAI_STATE, **SIZES[a.random])
+    save(model, a.out + ".safetensors")
+    for p in a.passes:
+        export_onnx(model, f"{a.out}_r{p}.onnx", passes=p)
+    print(json.dumps({"weights": a.out + ".safetensors", "onnx": [f"{a.out}_r{p}.onnx" for p in a.passes],
+                      "parameters": sum(p.numel() for p in model.parameters())}))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
