@@ -235,6 +235,29 @@ def export_onnx(model, path, tokens=None, passes=None):
                       input_names=["x", "kd", "masks"], output_names=["y"], do_constant_folding=True)
 
 
+def write_inputs(model, path, passes, seed):
+    """A window shaped as the one export_onnx traces with (frames 0-9 and T-1 known, random states from a
+    generator of its own, so that the weights and exports do not depend on this option), the graph's
+    other inputs for it, and torch's output for each pass count."""
+    g = torch.Generator().manual_seed(seed + 1)
+    t = model.max_tokens
+    x = torch.randn(1, t, model.state_width + 1, generator=g)
+    x[..., -1] = 0
+    x[:, 10:t - 1, -1] = 1
+    gen = x[..., -1] > 0.5
+    kd = keyframe_distances(gen)
+    tensors = {"x": x, "kd": kd}
+    model.eval()
+    with torch.no_grad():
+        for p in passes:
+            masks = model.masks_for(gen, p)
+            if masks is None:
+                masks = torch.zeros(p, 1, t, t)
+            tensors[f"masks_r{p}"] = masks
+            tensors[f"y_r{p}"] = model(x, kd, masks, passes=p)
+    write_safetensors(path, tensors, {"format": "s2m-pmt-inputs-1"})
+
+
 SIZES = {  # the benchmark's two sizes (issue: d_model / heads / layers / FFN)
     "d256_l6": dict(d_model=256, heads=8, layers=6, ffn=512),
     "d128_l4": dict(d_model=128, heads=4, layers=4, ffn=512),
@@ -248,12 +271,17 @@ def main():
     ap.add_argument("--passes", type=int, nargs="*", default=[1, 3], help="ONNX exports to write, one per pass count")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", required=True, help="output path without extension")
+    ap.add_argument("--inputs", help="also write this safetensors file: a window x [1, T, S+1] (frames 0-9 and T-1 "
+                    "known), its kd [1, T, 2], and for each of --passes P its masks_rP [P, 1, T, T] and torch's output "
+                    "y_rP [1, T, S] (bench/nn_compare.sh feeds these to every runtime)")
     a = ap.parse_args()
     torch.manual_seed(a.seed)
     model = ProgressiveMaskTransformer(BANDAI_STATE, **SIZES[a.random])
     save(model, a.out + ".safetensors")
     for p in a.passes:
         export_onnx(model, f"{a.out}_r{p}.onnx", passes=p)
+    if a.inputs:
+        write_inputs(model, a.inputs, a.passes, a.seed)
     print(json.dumps({"weights": a.out + ".safetensors", "onnx": [f"{a.out}_r{p}.onnx" for p in a.passes],
                       "parameters": sum(p.numel() for p in model.parameters())}))
 
