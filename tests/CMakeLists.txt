@@ -46,7 +46,7 @@ s2m_add_test_suite(test_db SOURCES db/test_database.cpp)
 
 s2m_add_test_suite(test_match SOURCES match/test_brute_force.cpp match/test_indices.cpp match/test_match_database.cpp)
 
-s2m_add_test_suite(test_text SOURCES text/test_lexicon.cpp text/test_lexical_encoder.cpp)
+s2m_add_test_suite(test_text SOURCES text/test_lexicon.cpp text/test_lexical_encoder.cpp text/test_wordpiece.cpp text/test_bert_encoder.cpp)
 
 s2m_add_test_suite(test_retrieve SOURCES retrieve/test_text_match.cpp retrieve/test_motion_matcher.cpp
   retrieve/test_candidates.cpp retrieve/test_timeline_retrieval.cpp retrieve/test_polyline_target.cpp)
