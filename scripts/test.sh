@@ -11,18 +11,31 @@ scripts/setup.sh
 
 want=("$@")
 status=0
+summary=()
+failed_logs=()
 start_all=$(date +%s)
 for stage in scripts/stages/[0-9][0-9]-*.sh; do
   name=$(basename "$stage" .sh); name=${name#[0-9][0-9]-}
   if [ ${#want[@]} -gt 0 ] && [[ ! " ${want[*]} " =~ " ${name} " ]]; then continue; fi
   echo "=== stage: $name" >&2
   t0=$(date +%s)
-  if bash "$stage"; then
+  log=build-logs/$name.log
+  mkdir -p build-logs
+  if bash "$stage" 2>&1 | tee "$log"; then
     echo "=== stage: $name passed ($(( $(date +%s) - t0 )) s)" >&2
+    summary+=("$name passed ($(( $(date +%s) - t0 )) s)")
   else
     echo "=== stage: $name FAILED ($(( $(date +%s) - t0 )) s)" >&2
+    summary+=("$name FAILED ($(( $(date +%s) - t0 )) s)")
+    failed_logs+=("$log")
     status=1
   fi
 done
+# Repeated at the end, where a log's tail shows it: the failed stages' last lines, then the summary.
+for log in "${failed_logs[@]}"; do
+  echo "=== the end of $log:" >&2
+  tail -n 40 "$log" | grep -v "Passed" >&2 || true
+done
+for line in "${summary[@]}"; do echo "=== $line" >&2; done
 echo "=== all stages: $([ $status -eq 0 ] && echo passed || echo FAILED) in $(( $(date +%s) - start_all )) s" >&2
 exit $status

@@ -15,5 +15,6 @@ s2m_add_fuzzer(scene)
 s2m_add_fuzzer(schedule)
 s2m_add_fuzzer(lexicon)
 s2m_add_fuzzer(trajectory)
+s2m_add_fuzzer(nn)         # the weights file and the network loader, seeded from tests/fixtures/nn
 s2m_add_fuzzer(stories)   # the rule-based scheduler, seeded from the story set
 target_compile_definitions(fuzz_stories PRIVATE S2M_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -175,3 +175,18 @@ TEST_CASE("the story set: expected actions found in order and placed right") {
     CHECK(found >= 0.99);
     CHECK(total.located == total.found);   // every found action placed right
 }
+
+TEST_CASE("a run-on sentence: every action, each with the sentence cut to 400 bytes") {
+    std::string story;
+    for (int i = 0; i < 2000; ++i) story += "She walked, ";
+    const auto got = scheduler().schedule(story, default_scene()).actions;
+    CHECK(got.size() == 2000);
+    for (const auto& a : got) {
+        CHECK(a.text == "walk");
+        CHECK(a.sentence.size() <= 403);
+        CHECK(a.sentence.ends_with("..."));
+    }
+    const auto short_one = scheduler().schedule("She walked to the bench.", default_scene()).actions;
+    REQUIRE(short_one.size() == 1);
+    CHECK(short_one[0].sentence == "She walked to the bench.");
+}

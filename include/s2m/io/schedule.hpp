@@ -5,7 +5,8 @@
 //
 // `location` names a scene location or alias (absent or null: where the character is); `duration` is
 // seconds (absent or null: the system chooses). Extension: "sentence", the story text an action came
-// from (schedulers fill it; it is carried along, never interpreted), and "unmatched": true when the
+// from (schedulers fill it, the rule-based one cut to 400 bytes with "..." for a run-on sentence; it
+// is carried along, never interpreted), and "unmatched": true when the
 // scheduler found no motion of the database for the text (it is kept so later stages can report it). Every malformed field is an
 // s2m::error naming the JSON pointer; a JSON syntax error names the line. Unknown fields are ignored.
 #pragma once

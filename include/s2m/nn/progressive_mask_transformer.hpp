@@ -93,6 +93,8 @@ public:
         const auto& rel = w.shape("rel_pos");
         if (rel.size() != 2 || rel[0] % 2 == 0) throw error::at_pointer(w.name(), "/rel_pos/shape", "must be [2T-1, d_head]");
         max_tokens_ = (rel[0] + 1) / 2;
+        if (max_tokens_ > 4096)  // the buffers grow with T^2
+            throw error::at_pointer(w.name(), "/rel_pos/shape", "a window of " + std::to_string(max_tokens_) + " frames; at most 4096");
         const std::size_t dh = rel[1];
         if (dh == 0 || model_ % dh != 0)
             throw error::at_pointer(w.name(), "/rel_pos/shape", "d_head " + std::to_string(dh) + " does not divide d_model " + std::to_string(model_));
@@ -112,7 +114,11 @@ public:
                                         " (the state plus the generate flag)");
         while (w.contains("layers." + std::to_string(layers_.size()) + ".norm1.weight")) {
             const std::string p = "layers." + std::to_string(layers_.size()) + ".";
-            if (layers_.empty()) ffn_ = w.shape(p + "ffn.0.weight").at(0);
+            if (layers_.empty()) {
+                const auto& f = w.shape(p + "ffn.0.weight");
+                if (f.size() != 2) throw error::at_pointer(w.name(), "/" + p + "ffn.0.weight/shape", "must be a matrix");
+                ffn_ = f[0];
+            }
             const std::size_t d = model_;
             transformer_layer_weights lw{
                 w.require(p + "attn.qkv.weight", {3 * d, d}), w.require(p + "attn.qkv.bias", {3 * d}),
@@ -152,6 +158,7 @@ public:
         cur_.resize(t * input_);
         kd_.resize(2 * t);
         tokens_.resize(t * d);
+        kpe_.resize(t * d);
         head_.resize(t * output_);
         wide_.resize(t * wide);
         mask_.resize(t * t);
@@ -199,17 +206,19 @@ public:
         keyframe_distances(gen, kd_);
         float* wide = wide_.data();
         const std::size_t ldw = wide_.size() / max_tokens_;
+        // The keyframe encoding depends on the window only: once for every pass.
+        float* kpe = kpe_.data();
+        gemm(kd_.data(), tokens, 2, kpe0_, wide, ldw);
+        prelu(wide, tokens, kpe_hidden_, ldw, kpe_slope_);
+        gemm(wide, tokens, ldw, kpe2_, kpe, d);
         for (std::size_t it = 0; it < passes; ++it) {
             float* h = tokens_.data();
             gemm(cur_.data(), tokens, input_, enc0_, wide, ldw);
             prelu(wide, tokens, d, ldw, enc_slope_);
             gemm(wide, tokens, ldw, enc2_, h, d);
-            gemm(kd_.data(), tokens, 2, kpe0_, wide, ldw);
-            prelu(wide, tokens, kpe_hidden_, ldw, kpe_slope_);
-            gemm(wide, tokens, ldw, kpe2_, h, d, epilogue::accumulate);
             const float* se = step_.data() + it * d;
             for (std::size_t t = 0; t < tokens; ++t)
-                for (std::size_t c = 0; c < d; ++c) h[t * d + c] += se[c];
+                for (std::size_t c = 0; c < d; ++c) h[t * d + c] += kpe[t * d + c] + se[c];
             if (schedule_ == mask_schedule::iteration) build_mask(gen, tokens, it, passes);
             for (std::size_t l = 0; l < layers_.size(); ++l) {
                 if (schedule_ == mask_schedule::layer) build_mask(gen, tokens, l, layers_.size());
@@ -253,7 +262,7 @@ private:
     std::vector<float> enc_slope_, kpe_slope_, dec_slope_, step_, final_gain_, final_bias_;
     std::vector<transformer_layer> layers_;
     relative_keys rel_;
-    std::vector<float> cur_, kd_, tokens_, head_, wide_, mask_, scratch_;
+    std::vector<float> cur_, kd_, tokens_, kpe_, head_, wide_, mask_, scratch_;
     std::vector<unsigned char> generate_, hidden_;
 };
 

@@ -181,7 +181,7 @@ public:
                 pending_place.reset();
                 if (p.action.location && (been.empty() || been.back() != *p.action.location)) been.push_back(*p.action.location);
                 p.action.duration = find_duration(c.tokens);
-                p.action.sentence = sentence.text;
+                p.action.sentence = excerpt(sentence.text);
                 // The way construction moves by its text's verb ("walk"), not by "make".
                 p.action.unmatched = !known_motion(v.way ? p.base_text.substr(0, p.base_text.find(' ')) : v.lemma);
                 p.order = c.connector == "before" ? 1 : (c.connector == "after" && ci > 0) ? -1 : 0;
@@ -224,6 +224,20 @@ private:
     };
     /// Where other people were last said to be, by the object pronoun that refers to them.
     using people_places = std::map<std::string, std::string, std::less<>>;
+
+    /// The sentence an action came from, as the schedule reports it: whole up to 400 bytes; a longer
+    /// one (a story without full stops) is cut at a word before that, with "...", so that n actions of
+    /// one run-on sentence cost O(n) and not n copies of the sentence.
+    static std::string excerpt(const std::string& text) {
+        constexpr std::size_t limit = 400;
+        if (text.size() <= limit) return text;
+        std::size_t cut = text.rfind(' ', limit);
+        if (cut == std::string::npos || cut < limit / 2) {
+            cut = limit;
+            while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
+        }
+        return text.substr(0, cut) + "...";
+    }
 
     static bool ends_with(std::string_view s, std::string_view e) {
         return s.size() > e.size() && s.substr(s.size() - e.size()) == e;
