@@ -65,6 +65,11 @@ def main():
     meta = {c[0]: f"{c[1]} {c[2]}" for c in cases}
     m.write_safetensors(os.path.join(out, "pmt_tiny_cases.safetensors"), tensors, meta)
 
+    # The smallest network (a few kB): fuzz_nn's seed that loads, under libFuzzer's 64 kB input limit.
+    small = m.ProgressiveMaskTransformer(3, d_model=8, heads=2, layers=1, ffn=8, max_tokens=6, iterations=2, kpe_hidden=4)
+    randomise(small, gen)
+    m.save(small, os.path.join(out, "pmt_min.safetensors"))
+
 
 if __name__ == "__main__":
     main()
