@@ -115,8 +115,9 @@ TEST_CASE("vexp is within 3e-7 relative of exp and exactly 0 far below") {
 
 TEST_CASE("attention with a mask and relative keys equals its definition") {
     std::mt19937 rng(4);
-    for (const auto [t, d, heads, tmax] : {std::array<std::size_t, 4>{1, 8, 1, 1}, {5, 12, 3, 7}, {24, 32, 4, 24},
-                                           {81, 256, 8, 81}, {17, 40, 2, 30}}) {
+    for (const auto& shape : {std::array<std::size_t, 4>{1, 8, 1, 1}, {5, 12, 3, 7}, {24, 32, 4, 24},
+                              {81, 256, 8, 81}, {17, 40, 2, 30}}) {
+        const std::size_t t = shape[0], d = shape[1], heads = shape[2], tmax = shape[3];  // no bindings: INFO captures
         const std::size_t dh = d / heads;
         const auto qkv = random_vector(t * 3 * d, rng), table = random_vector((2 * tmax - 1) * dh, rng);
         std::vector<float> mask(t * t, 0.0f);

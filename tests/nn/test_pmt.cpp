@@ -34,7 +34,9 @@ TEST_CASE("PMT: outputs equal PyTorch's within 1e-4 for every case of the fixtur
     progressive_mask_transformer net(safetensors::load(s2m::test::fixture("nn/pmt_tiny.safetensors")));
     const auto cases = safetensors::load(s2m::test::fixture("nn/pmt_tiny_cases.safetensors"));
     REQUIRE(cases.metadata().size() == 8);
-    for (const auto& [name, what] : cases.metadata()) {
+    for (const auto& entry : cases.metadata()) {
+        const std::string& name = entry.first;  // no bindings: INFO captures
+        const std::string& what = entry.second;
         std::istringstream in(what);
         std::string schedule;
         std::size_t passes = 0;

@@ -14,7 +14,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -85,14 +87,16 @@ public:
             tensor t;
             const auto& shape = value["shape"];
             if (!shape.is_array()) throw error::at_pointer(s.name_, ptr + "/shape", "must be an array");
-            std::size_t count = 1;
+            // In 64 bits whatever size_t is (wasm32): a shape must not wrap around.
+            constexpr std::uint64_t max_elements = std::min<std::uint64_t>(std::uint64_t(1) << 40, SIZE_MAX / 8);
+            std::uint64_t count = 1;
             for (std::size_t i = 0; i < shape.size(); ++i) {
                 if (!shape[i].is_number_unsigned())
                     throw error::at_pointer(s.name_, ptr + "/shape/" + std::to_string(i), "must be a non-negative integer");
                 const std::uint64_t d = shape[i].get<std::uint64_t>();
-                if (d != 0 && count > (std::uint64_t(1) << 40) / d)
+                if (d > max_elements || (d != 0 && count > max_elements / d))
                     throw error::at_pointer(s.name_, ptr + "/shape", "too many elements");
-                count *= std::size_t(d);
+                count *= d;
                 t.shape.push_back(std::size_t(d));
             }
             const auto& off = value["data_offsets"];
@@ -107,9 +111,9 @@ public:
                 throw error::at_pointer(s.name_, ptr + "/data_offsets",
                                         std::to_string(end - begin) + " bytes for " + std::to_string(count) + " " + dt +
                                             " values (" + std::to_string(count * width) + " bytes)");
-            t.count = count;
+            t.count = std::size_t(count);
             t.offset = total;
-            total += count;
+            total += t.count;
             s.tensors_.emplace(key, std::move(t));
             to_copy.push_back({key, std::size_t(begin), width, dt == "BF16"});
         }
