@@ -41,7 +41,7 @@ private:
     std::vector<float> data_;
 };
 
-inline constexpr std::size_t max_head_dim = 32 * detail::lanes;
+inline constexpr std::size_t max_head_dim = 256;  // BERT-large has 64, the PMT 32
 
 /// Floats of scratch that attention() needs for `tokens` tokens of `head_dim` (at most max_head_dim).
 constexpr std::size_t attention_scratch(std::size_t tokens, std::size_t head_dim) noexcept {
@@ -63,6 +63,7 @@ inline void attention(const float* qkv, std::size_t tokens, std::size_t model, s
     float* logits = kt + dh * tp;     // [tp]
     const float scale = 1.0f / std::sqrt(float(dh));
     const std::size_t vec_dh = dh / lanes * lanes;
+    vf qb[max_head_dim];
     constexpr std::size_t max_vec = max_head_dim / lanes;
     for (std::size_t h = 0; h < heads; ++h) {
         const float* q0 = qkv + h * dh;
@@ -77,15 +78,16 @@ inline void attention(const float* qkv, std::size_t tokens, std::size_t model, s
             const float* q = q0 + i * ldq;
             const float* rt = rel ? rel->transposed() + (rel->max_tokens() - 1 - i) : nullptr;
             const std::size_t rs = rel ? rel->stride() : 0;
+            // The query's values broadcast once, not once per block of keys.
+            for (std::size_t c = 0; c < dh; ++c) qb[c] = splat(q[c] * scale);
             for (std::size_t jb = 0; jb < tp; jb += lanes) {
                 vf acc = vf{};
                 if (rt) {
-                    for (std::size_t c = 0; c < dh; ++c)
-                        acc = fmadd(splat(q[c]), loadu(kt + c * tp + jb) + loadu(rt + c * rs + jb), acc);
+                    for (std::size_t c = 0; c < dh; ++c) acc = fmadd(qb[c], loadu(kt + c * tp + jb) + loadu(rt + c * rs + jb), acc);
                 } else {
-                    for (std::size_t c = 0; c < dh; ++c) acc = fmadd(splat(q[c]), loadu(kt + c * tp + jb), acc);
+                    for (std::size_t c = 0; c < dh; ++c) acc = fmadd(qb[c], loadu(kt + c * tp + jb), acc);
                 }
-                storeu(logits + jb, acc * scale);
+                storeu(logits + jb, acc);
             }
             if (mask)
                 for (std::size_t j = 0; j < tokens; ++j) logits[j] += mask[i * ldm + j];

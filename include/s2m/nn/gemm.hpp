@@ -66,7 +66,27 @@ inline void gemm_block(const float* a, std::size_t lda, const float* panel, std:
     vf acc0[MR], acc1[MR];
     const vf b0 = loadu(bias), b1 = loadu(bias + lanes);
     for (std::size_t r = 0; r < MR; ++r) acc0[r] = b0, acc1[r] = b1;
-    for (std::size_t kk = 0; kk < k; ++kk) {
+    std::size_t kk = 0;
+#if defined(__wasm_simd128__) && defined(__clang__)
+    // WebAssembly: four values of each row in one load, then a lane shuffle per step, instead of a
+    // scalar load and a splat per step (V8 emits two instructions for f32x4.splat of a load).
+    for (; kk + 4 <= k; kk += 4) {
+        vf x4[MR];
+        for (std::size_t r = 0; r < MR; ++r) x4[r] = loadu(a + r * lda + kk);
+#define S2M_NN_GEMM_STEP(L)                                                                  \
+    {                                                                                        \
+        const vf w0 = loadu(panel + (kk + L) * NR), w1 = loadu(panel + (kk + L) * NR + lanes); \
+        for (std::size_t r = 0; r < MR; ++r) {                                               \
+            const vf x = __builtin_shufflevector(x4[r], x4[r], L, L, L, L);                  \
+            acc0[r] = fmadd(x, w0, acc0[r]);                                                 \
+            acc1[r] = fmadd(x, w1, acc1[r]);                                                 \
+        }                                                                                    \
+    }
+        S2M_NN_GEMM_STEP(0) S2M_NN_GEMM_STEP(1) S2M_NN_GEMM_STEP(2) S2M_NN_GEMM_STEP(3)
+#undef S2M_NN_GEMM_STEP
+    }
+#endif
+    for (; kk < k; ++kk) {
         const vf w0 = loadu(panel + kk * NR), w1 = loadu(panel + kk * NR + lanes);
         for (std::size_t r = 0; r < MR; ++r) {
             const vf x = splat(a[r * lda + kk]);

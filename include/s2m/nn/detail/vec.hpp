@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
 #if !defined(__GNUC__) && !defined(__clang__)
 #error "s2m/nn needs GCC or Clang vector extensions"
@@ -36,7 +37,12 @@ inline vf loadu(const float* p) noexcept {
     return v;
 }
 inline void storeu(float* p, const vf& v) noexcept { std::memcpy(p, &v, sizeof v); }
-inline vf splat(float x) noexcept { return vf{} + x; }
+template <std::size_t... I>
+inline vf splat_impl(float x, std::index_sequence<I...>) noexcept {
+    return vf{(void(I), x)...};
+}
+/// x in every lane (a broadcast; vf{} + x would cost an addition, as 0 + x is not x for x = -0).
+inline vf splat(float x) noexcept { return splat_impl(x, std::make_index_sequence<lanes>{}); }
 
 /// a * b + c, fused where the target can.
 inline vf fmadd(const vf& a, const vf& b, const vf& c) noexcept {
