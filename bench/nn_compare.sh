@@ -11,7 +11,7 @@
 #   ours_wasm, ort_web   our kernels built by Emscripten (-O3 -msimd128 -fexceptions, as the wasm build)
 #                        and onnxruntime-web's wasm backend (1 thread, SIMD), under node
 #   *_chromium           the same two in headless Chromium (playwright-core), single-threaded
-# Times in ms (medians), GFLOP/s = 2 x multiply-adds x passes / time (one pass's multiply-adds from
+# Times in ms (medians of all the rounds' runs), GFLOP/s = 2 x multiply-adds x passes / time (one pass's multiply-adds from
 # progressive_mask_transformer::multiply_adds(81) for every runtime), ratios = ours / onnxruntime.
 # Every output is checked against every other and against torch's (tools/train/model.py): more than
 # 1e-3 apart anywhere and the script fails.
@@ -19,9 +19,10 @@
 # Needs scripts/setup.sh's packages plus torch and onnx for Python (python3-torch python3-onnx, for
 # tools/train/model.py); installs bench/nn's npm packages (npm ci). Builds into build-nnbench-native/
 # and build-nnbench-wasm/ (-j ${JOBS:-1}); the random-weight models go into ${S2M_NN_DIR:-build/nn}.
-# Environment: NN_RUNS (51: timed runs per runtime, also bench_nn's repetitions), NN_WARMUP (10),
-# NN_WARMUP_MS (2000: see bench/nn/common.mjs), NN_MODELS (d256_l6,d128_l4), NN_PASSES (1,3).
-# Time it on a quiet machine: the JSON records the CPU's busy share just before the runs.
+# Environment: NN_ROUNDS (3) rounds of NN_RUNS (17) timed runs per runtime and figure (bench_nn:
+# repetitions), each round after a warm-up of NN_WARMUP (10) runs and NN_WARMUP_MS (2000) ms at
+# least (see bench/nn/common.mjs); NN_MODELS (d256_l6,d128_l4), NN_PASSES (1,3).
+# Time it on a quiet machine: the JSON records the CPUs' busy share just before and after the runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -30,7 +31,8 @@ NN_DIR=${S2M_NN_DIR:-build/nn}
 NATIVE=build-nnbench-native
 WASM=build-nnbench-wasm
 OUT=$WASM/results
-export NN_RUNS=${NN_RUNS:-51} NN_WARMUP=${NN_WARMUP:-10} NN_WARMUP_MS=${NN_WARMUP_MS:-2000}
+export NN_RUNS=${NN_RUNS:-17} NN_WARMUP=${NN_WARMUP:-10} NN_WARMUP_MS=${NN_WARMUP_MS:-2000}
+NN_ROUNDS=${NN_ROUNDS:-3}
 export NN_MODELS=${NN_MODELS:-d256_l6,d128_l4} NN_PASSES=${NN_PASSES:-1,3}
 GB_MIN_TIME=0.1 GB_WARMUP=0.5
 IFS=, read -r -a models <<<"$NN_MODELS"
@@ -125,38 +127,44 @@ if awk -v b="$busy_before" 'BEGIN { exit !(b > 0.1) }'; then
   log "WARNING: the CPUs were ${busy_before} busy before the runs: the timings are not of a quiet machine"
 fi
 
-# 7. The runs, one runtime at a time.
-log "bench_nn: $NN_RUNS repetitions of ${GB_MIN_TIME} s per benchmark"
-S2M_NN_DIR=$NN_DIR "$NATIVE/bench/bench_nn" --benchmark_filter='^pmt/' --benchmark_repetitions="$NN_RUNS" \
-  --benchmark_min_time=$GB_MIN_TIME --benchmark_min_warmup_time=$GB_WARMUP --benchmark_format=json \
-  --benchmark_out="$OUT/bench_nn.json" --benchmark_out_format=json >/dev/null
-log "pmt_bench (native): outputs, and a per-run median as a cross-check"
-{
-  echo '{"runtime": "ours-native", "results": ['
-  sep=""
-  for m in "${models[@]}"; do
-    for p in "${passes[@]}"; do
-      r=$("$NATIVE/pmt_bench" "$NN_DIR/$m.safetensors" "$NN_DIR/${m}_inputs.safetensors" "$p" \
-            "$OUT/ours-native_${m}_r$p.f32" "$NN_WARMUP" "$NN_RUNS")
-      echo "$sep{\"model\": \"$m\", \"passes\": $p, ${r:1}"
-      sep=","
+# 7. The runs: NN_ROUNDS rounds, each every runtime in turn (a fresh process, its own warm-up, NN_RUNS
+#    timed runs), so that a disturbance of a few seconds hits one round of one runtime, not a figure;
+#    report.mjs takes the median of all the rounds' runs together.
+for round in $(seq 1 "$NN_ROUNDS"); do
+  dir=$OUT/round$round
+  mkdir -p "$dir"
+  log "round $round of $NN_ROUNDS: bench_nn ($NN_RUNS repetitions of ${GB_MIN_TIME} s per benchmark)"
+  S2M_NN_DIR=$NN_DIR "$NATIVE/bench/bench_nn" --benchmark_filter='^pmt/' --benchmark_repetitions="$NN_RUNS" \
+    --benchmark_min_time=$GB_MIN_TIME --benchmark_min_warmup_time=$GB_WARMUP --benchmark_format=json \
+    --benchmark_out="$dir/bench_nn.json" --benchmark_out_format=json >/dev/null
+  log "round $round: pmt_bench (native): outputs, single runs as a cross-check"
+  {
+    echo '{"runtime": "ours-native", "results": ['
+    sep=""
+    for m in "${models[@]}"; do
+      for p in "${passes[@]}"; do
+        r=$("$NATIVE/pmt_bench" "$NN_DIR/$m.safetensors" "$NN_DIR/${m}_inputs.safetensors" "$p" \
+              "$dir/ours-native_${m}_r$p.f32" "$NN_WARMUP" "$NN_RUNS")
+        echo "$sep{\"model\": \"$m\", \"passes\": $p, ${r:1}"
+        sep=","
+      done
     done
+    echo ']}'
+  } >"$dir/ours-native.json"
+  for rt in ort-node ours-wasm ort-web; do
+    log "round $round: $rt (node)"
+    node --no-experimental-fetch bench/nn/run_node.mjs "$rt" "$NN_DIR" "$dir" --module "$WASM/pmt_bench.mjs"
   done
-  echo ']}'
-} >"$OUT/ours-native.json"
-for rt in ort-node ours-wasm ort-web; do
-  log "$rt (node)"
-  node --no-experimental-fetch bench/nn/run_node.mjs "$rt" "$NN_DIR" "$OUT" --module "$WASM/pmt_bench.mjs"
+  log "round $round: Chromium: ours-wasm, ort-web"
+  node bench/nn/run_chromium.mjs "$www" "$dir"
 done
-log "Chromium: ours-wasm, ort-web"
-node bench/nn/run_chromium.mjs "$www" "$OUT"
 
 busy_after=$(busy)
 cat >"$OUT/context.json" <<EOF
 {"start_utc": "$start", "end_utc": "$(date -u +%FT%TZ)", "cpu_busy_before": $busy_before, "cpu_busy_after": $busy_after,
  "loadavg_before": "$load_before", "loadavg_after": "$(cut -d' ' -f1-3 /proc/loadavg)",
  "cpu": "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')", "nproc": $(nproc),
- "runs": $NN_RUNS, "gb_repetitions": $NN_RUNS, "gb_min_time": $GB_MIN_TIME, "gb_warmup": $GB_WARMUP}
+ "rounds": $NN_ROUNDS, "runs_per_round": $NN_RUNS, "gb_min_time": $GB_MIN_TIME, "gb_warmup": $GB_WARMUP}
 EOF
 
 # 8. The report (fails when the outputs disagree).

@@ -6,8 +6,8 @@
 //     for the comparison with onnxruntime, and times single runs as a cross-check of bench_nn:
 //       pmt_bench WEIGHTS INPUTS PASSES OUT.f32 [WARMUP RUNS]
 //     INPUTS is the safetensors file of tools/train/model.py --inputs (tensor x [1, T, S+1]); OUT.f32
-//     gets the T x S output floats (little-endian); stdout one JSON object with the median time (and
-//     the max abs difference from torch's output y_rP, when INPUTS has it).
+//     gets the T x S output floats (little-endian); stdout one JSON object with the median time, each
+//     run's (ms) and the max abs difference from torch's output y_rP, when INPUTS has it.
 //
 // The C interface (every function returns -1 / a negative value on error; pmt_error() says why):
 //   int    pmt_load(const unsigned char* bytes, size_t size)   a network from a safetensors file's bytes
@@ -135,12 +135,15 @@ int main(int argc, char** argv) {
                 if (!(d <= diff)) diff = d;  // NaN propagates
             }
         }
+        std::string times = "[";
+        for (std::size_t i = 0; i < ms.size(); ++i) times += (i ? ", " : "") + std::to_string(ms[i]);
+        times += "]";
         std::sort(ms.begin(), ms.end());
         const double median = ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
         std::printf("{\"ms\": %.6f, \"warmup\": %d, \"runs\": %d, \"multiply_adds\": %.0f", median, warmup, runs,
                     net.multiply_adds(tokens));
         if (diff >= 0.0) std::printf(", \"diff_vs_torch\": %.9g", diff);
-        std::printf("}\n");
+        std::printf(", \"times\": %s}\n", times.c_str());
         return 0;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "pmt_bench: %s\n", e.what());

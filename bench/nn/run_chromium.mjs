@@ -20,7 +20,7 @@ const params = {
   passes: (process.env.NN_PASSES ?? '1,3').split(',').map(Number),
   warmup: Number(process.env.NN_WARMUP ?? 10),
   warmupMs: Number(process.env.NN_WARMUP_MS ?? 2000),
-  runs: Number(process.env.NN_RUNS ?? 51),
+  runs: Number(process.env.NN_RUNS ?? 17),
 };
 
 const server = await serveStatic(www);

@@ -4,7 +4,7 @@
 // thread, SIMD) or ort-node (onnxruntime-node, the CPU execution provider, one thread).
 // Writes OUT_DIR/RUNTIME.json (the timings) and OUT_DIR/RUNTIME_MODEL_rP.f32 (each output y).
 // Environment: NN_MODELS (d256_l6,d128_l4), NN_PASSES (1,3), NN_WARMUP (10 runs at least), NN_WARMUP_MS (and
-// 2000 ms at least, then until the times settle: common.mjs), NN_RUNS (51).
+// 2000 ms at least, then until the times settle: common.mjs), NN_RUNS (17).
 import { readFile, writeFile, mkdir } from 'node:fs/promises';
 import { join, resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -21,7 +21,7 @@ const opt = (name, dflt) => {
 };
 const models = (process.env.NN_MODELS ?? 'd256_l6,d128_l4').split(',');
 const passes = (process.env.NN_PASSES ?? '1,3').split(',').map(Number);
-const warmup = Number(process.env.NN_WARMUP ?? 10), runs = Number(process.env.NN_RUNS ?? 51);
+const warmup = Number(process.env.NN_WARMUP ?? 10), runs = Number(process.env.NN_RUNS ?? 17);
 const warmupMs = Number(process.env.NN_WARMUP_MS ?? 2000);
 const load = async (name) => new Uint8Array(await readFile(join(nnDir, name)));
 const log = (s) => console.error(`  ${s}`);
