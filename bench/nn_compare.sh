@@ -16,8 +16,7 @@
 # Every output is checked against every other and against torch's (tools/train/model.py): more than
 # 1e-3 apart anywhere and the script fails.
 #
-# Needs scripts/setup.sh's packages plus torch and onnx for Python (python3-torch python3-onnx, for
-# tools/train/model.py); installs bench/nn's npm packages (npm ci). Builds into build-nnbench-native/
+# Runs scripts/setup.sh --train (the packages plus torch and onnx for tools/train/model.py); installs bench/nn's npm packages (npm ci). Builds into build-nnbench-native/
 # and build-nnbench-wasm/ (-j ${JOBS:-1}); the random-weight models go into ${S2M_NN_DIR:-build/nn}.
 # Environment: NN_ROUNDS (3) rounds of NN_RUNS (17) timed runs per runtime and figure (bench_nn:
 # repetitions), each round after a warm-up of NN_WARMUP (10) runs and NN_WARMUP_MS (2000) ms at
@@ -39,6 +38,7 @@ IFS=, read -r -a models <<<"$NN_MODELS"
 IFS=, read -r -a passes <<<"$NN_PASSES"
 log() { echo "nn_compare: $*" >&2; }
 
+scripts/setup.sh --train >&2
 for tool in cmake ninja c++ emcc node npm /usr/bin/python3 /usr/bin/chromium; do
   command -v "$tool" >/dev/null || { log "$tool not found (scripts/setup.sh installs it)"; exit 1; }
 done

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs every dependency of story2motion on Debian 12: Debian packages (apt) and the web demo's
 # npm packages. Idempotent and quick when everything is already there.
+#   scripts/setup.sh           what the build, the tests and the demo need
+#   scripts/setup.sh --train   also PyTorch, ONNX and OpenBLAS for tools/train/ and bench/nn_compare.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -12,6 +14,11 @@ APT_PACKAGES=(
   emscripten                          # the WebAssembly build
   chromium                            # headless browser tests (driven by playwright-core)
 )
+if [ "${1:-}" = "--train" ]; then
+  # tools/train/ (/usr/bin/python3): torch 1.13, onnx for the export; without the pthread OpenBLAS torch
+  # falls back to the reference BLAS and trains about 14x slower (toolchain notes).
+  APT_PACKAGES+=(python3-torch python3-numpy python3-onnx libopenblas0-pthread)
+fi
 
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
