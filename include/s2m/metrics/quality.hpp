@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstddef>
 #include <span>
+#include <vector>
 
 namespace s2m {
 
@@ -51,49 +52,82 @@ struct quality_thresholds {
     double skate_distance = 0.025;   ///< horizontal motion per 1/30 s that counts as sliding
 };
 
-/// `desired`: one (x, z) per frame, or empty (trajectory error 0).
+/// The measures accumulated frame by frame, for motion that streams: memory is one frame's
+/// foot positions, whatever the length.
+class quality_accumulator {
+public:
+    quality_accumulator(const quality_joints& j, double frame_time, const quality_thresholds& th = {})
+        : j_(j), th_(th), skate_(th.skate_distance * frame_time * 30.0) {}
+
+    /// One frame's global positions (joint_count of them, meters), and where its Hips should be
+    /// (nullptr: no desired path; the trajectory error stays 0).
+    template <class T> void add(std::span<const vec3<T>> frame, const vec2<T>* desired = nullptr) {
+        if (desired) {
+            const vec3<T>& h = frame[j_.hips];
+            traj_ += std::hypot(double(h.x() - desired->x()), double(h.z() - desired->y()));
+            has_desired_ = true;
+        }
+        double low = double(frame[j_.feet[0]].y());
+        for (std::size_t k : {j_.feet[1], j_.toes[0], j_.toes[1]}) low = std::min(low, double(frame[k].y()));
+        phys_ += std::max(low - th_.float_height, 0.0) + std::max(-low, 0.0);
+        if (frames_ > 0) {
+            for (std::size_t side = 0; side < 2; ++side) {
+                const vec3d& a = toes_[side];
+                const vec3d b = frame[j_.toes[side]].template cast<double>();
+                if (a.y() < th_.contact_height && b.y() < th_.contact_height) {
+                    ++contact_[side];
+                    if (std::hypot(b.x() - a.x(), b.z() - a.z()) > skate_) ++slid_[side];
+                }
+            }
+            if (previous_.size() == frame.size())
+                for (std::size_t joint = 0; joint < frame.size(); ++joint)
+                    jump_ = std::max(jump_, (frame[joint].template cast<double>() - previous_[joint]).norm());
+        }
+        if (previous_.size() != frame.size()) previous_.resize(frame.size());
+        for (std::size_t joint = 0; joint < frame.size(); ++joint) previous_[joint] = frame[joint].template cast<double>();
+        for (std::size_t side = 0; side < 2; ++side) toes_[side] = frame[j_.toes[side]].template cast<double>();
+        ++frames_;
+    }
+
+    motion_quality result() const {
+        motion_quality q;
+        q.frames = frames_;
+        if (frames_ == 0) return q;
+        q.trajectory_error = has_desired_ ? traj_ / double(frames_) : 0.0;
+        q.physics_error = phys_ / double(frames_);
+        // Averaged over both feet; a foot that never touched counts as not sliding.
+        double ratio = 0;
+        for (std::size_t side = 0; side < 2; ++side)
+            ratio += contact_[side] ? double(slid_[side]) / double(contact_[side]) : 0.0;
+        q.foot_skating = ratio / 2.0;
+        q.joint_jump = jump_;
+        return q;
+    }
+
+private:
+    quality_joints j_;
+    quality_thresholds th_;
+    double skate_;
+    double traj_ = 0, phys_ = 0, jump_ = 0;
+    bool has_desired_ = false;
+    std::size_t frames_ = 0;
+    std::array<std::size_t, 2> contact_{}, slid_{};
+    std::array<vec3d, 2> toes_{vec3d::Zero(), vec3d::Zero()};
+    std::vector<vec3d> previous_;   // the previous frame's positions (joint jump)
+};
+
+/// `desired`: one (x, z) per frame (the last one repeats if it is shorter), or empty (trajectory error 0).
 template <class T>
 motion_quality measure_quality(std::span<const vec3<T>> positions, std::size_t joint_count, double frame_time,
                                const quality_joints& j, std::span<const vec2<T>> desired = {},
                                const quality_thresholds& th = {}) {
-    motion_quality q;
-    if (joint_count == 0) return q;
+    if (joint_count == 0) return {};
+    quality_accumulator acc(j, frame_time, th);
     const std::size_t n = positions.size() / joint_count;
-    q.frames = n;
-    if (n == 0) return q;
-    auto at = [&](std::size_t f, std::size_t joint) -> const vec3<T>& { return positions[f * joint_count + joint]; };
-    double traj = 0, phys = 0;
-    std::array<std::size_t, 2> contact{}, slid{};
-    const double skate = th.skate_distance * frame_time * 30.0;
-    for (std::size_t f = 0; f < n; ++f) {
-        if (!desired.empty()) {
-            const vec3<T>& h = at(f, j.hips);
-            const vec2<T>& d = desired[std::min(f, desired.size() - 1)];
-            traj += std::hypot(double(h.x() - d.x()), double(h.z() - d.y()));
-        }
-        double low = double(at(f, j.feet[0]).y());
-        for (std::size_t k : {j.feet[1], j.toes[0], j.toes[1]}) low = std::min(low, double(at(f, k).y()));
-        phys += std::max(low - th.float_height, 0.0) + std::max(-low, 0.0);
-        if (f == 0) continue;
-        for (std::size_t side = 0; side < 2; ++side) {
-            const vec3<T>& a = at(f - 1, j.toes[side]);
-            const vec3<T>& b = at(f, j.toes[side]);
-            if (double(a.y()) < th.contact_height && double(b.y()) < th.contact_height) {
-                ++contact[side];
-                if (std::hypot(double(b.x() - a.x()), double(b.z() - a.z())) > skate) ++slid[side];
-            }
-        }
-        for (std::size_t joint = 0; joint < joint_count; ++joint)
-            q.joint_jump = std::max(q.joint_jump, double((at(f, joint) - at(f - 1, joint)).norm()));
-    }
-    q.trajectory_error = desired.empty() ? 0.0 : traj / double(n);
-    q.physics_error = phys / double(n);
-    // Averaged over both feet; a foot that never touched counts as not sliding.
-    double ratio = 0;
-    for (std::size_t side = 0; side < 2; ++side)
-        ratio += contact[side] ? double(slid[side]) / double(contact[side]) : 0.0;
-    q.foot_skating = ratio / 2.0;
-    return q;
+    for (std::size_t f = 0; f < n; ++f)
+        acc.add(positions.subspan(f * joint_count, joint_count),
+                desired.empty() ? nullptr : &desired[std::min(f, desired.size() - 1)]);
+    return acc.result();
 }
 
 }  // namespace s2m

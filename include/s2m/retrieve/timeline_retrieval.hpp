@@ -14,9 +14,10 @@
 //     character stands: the stillest frame of its walking clips (resting_frame), held;
 //   - the walk to its place: walking clips in the styles of its act's candidates (a happy dance is
 //     walked to happily), else in the normal style, else any walk.
-// Frames come out one at a time through a callback, so the caller can stream them.
+// Frames come out one at a time (timeline_player, or a callback), so the caller can stream them.
 #pragma once
 
+#include <s2m/core/error.hpp>
 #include <s2m/db/motion_database.hpp>
 #include <s2m/retrieve/candidates.hpp>
 #include <s2m/retrieve/follow.hpp>
@@ -121,47 +122,82 @@ struct timeline_target {
     }
 };
 
+/// Plays a timeline frame by frame (pull style, so that a caller can stream, pause between frames
+/// and interleave other work, as the browser must): frame 0 is the first pose, then one frame per
+/// next() until frame_count(). The matcher, timeline and candidates must outlive the player.
+class timeline_player {
+public:
+    timeline_player(motion_matcher& mm, const schedule::timeline& tl, std::span<const action_candidates> cands)
+        : mm_(&mm), tl_(&tl), cands_(cands), target_{&tl},
+          n_(cands.empty() ? 0 : std::size_t(std::llround(tl.duration() / mm.frame_time())) + 1) {}
+
+    /// round(duration * fps) + 1 frames (none without candidates).
+    std::size_t frame_count() const noexcept { return n_; }
+    /// Frames made so far.
+    std::size_t position() const noexcept { return f_; }
+    bool done() const noexcept { return f_ >= n_; }
+
+    /// Makes the next frame: its world pose (local rotations) into `out`, what it was made of returned.
+    retrieved_frame next(pose<double>& out) {
+        if (done()) throw error("timeline_player", "next() after the last frame");
+        if (f_ == 0) return first(out);
+        const auto s = tl_->at(double(f_) * mm_->frame_time());
+        const auto& want = set_for(s);
+        if (&want != current_) {
+            current_ = &want;
+            mm_->set_candidates(want, preferred_for(s));
+            if (standing(s)) mm_->hold(resting_frame(mm_->database(), want));
+        }
+        const auto& info = mm_->advance(target_, out);
+        ++f_;
+        return {info, s.action, s.moving};
+    }
+
+private:
+    motion_matcher* mm_;
+    const schedule::timeline* tl_;
+    std::span<const action_candidates> cands_;
+    timeline_target target_;
+    std::size_t n_ = 0, f_ = 0;
+    const std::vector<std::uint32_t>* current_ = nullptr;
+
+    const action_candidates& of(const schedule::timeline_sample& s) const { return cands_[std::min(s.action, cands_.size() - 1)]; }
+    const std::vector<std::uint32_t>& set_for(const schedule::timeline_sample& s) const {
+        const auto& c = of(s);
+        return s.moving || c.act.empty() ? c.move : c.act;
+    }
+    std::span<const std::uint32_t> preferred_for(const schedule::timeline_sample& s) const {
+        const auto& c = of(s);
+        if (s.moving || c.act.empty()) return c.move_preferred;
+        return {};
+    }
+    // An in-place action with no motion stands: the stillest frame of its walking clips, held.
+    bool standing(const schedule::timeline_sample& s) const { return !s.moving && !of(s).matched; }
+
+    retrieved_frame first(pose<double>& out) {
+        const auto s = tl_->at(0.0);
+        current_ = &set_for(s);
+        mm_->set_candidates(*current_, preferred_for(s));
+        if (standing(s)) mm_->hold(resting_frame(mm_->database(), *current_));
+        const target_sample t0 = target_(0.0);
+        mm_->start(resting_frame(mm_->database(), *current_), character_frame<double>{t0.position, t0.facing});
+        if (out.rotations.size() != mm_->database().joint_count()) out = pose<double>(mm_->database().joint_count());
+        mm_->current_pose(out);
+        ++f_;
+        return {mm_->current_info(), s.action, s.moving};
+    }
+};
+
 /// Plays the timeline from its start: round(duration * fps) + 1 frames, each handed to
 /// `on_frame(const pose<double>&, const retrieved_frame&)` (world pose, local rotations).
 template <class OnFrame>
 void retrieve_timeline(motion_matcher& mm, const schedule::timeline& tl, std::span<const action_candidates> cands,
                        OnFrame&& on_frame) {
-    if (cands.empty()) return;
-    const timeline_target target{&tl};
-    const double dt = mm.frame_time();
-    const auto n = std::size_t(std::llround(tl.duration() / dt)) + 1;
-    auto set_for = [&](const schedule::timeline_sample& s) -> const std::vector<std::uint32_t>& {
-        const auto& c = cands[std::min(s.action, cands.size() - 1)];
-        return s.moving || c.act.empty() ? c.move : c.act;
-    };
-    auto preferred_for = [&](const schedule::timeline_sample& s) -> std::span<const std::uint32_t> {
-        const auto& c = cands[std::min(s.action, cands.size() - 1)];
-        if (s.moving || c.act.empty()) return c.move_preferred;
-        return {};
-    };
-    // An in-place action with no motion stands: the stillest frame of its walking clips, held.
-    auto standing = [&](const schedule::timeline_sample& s) {
-        return !s.moving && !cands[std::min(s.action, cands.size() - 1)].matched;
-    };
-    const auto first = tl.at(0.0);
-    const std::vector<std::uint32_t>* current = &set_for(first);
-    mm.set_candidates(*current, preferred_for(first));
-    if (standing(first)) mm.hold(resting_frame(mm.database(), *current));
-    const target_sample t0 = target(0.0);
-    mm.start(resting_frame(mm.database(), *current), character_frame<double>{t0.position, t0.facing});
+    timeline_player player(mm, tl, cands);
     pose<double> p(mm.database().joint_count());
-    mm.current_pose(p);
-    on_frame(static_cast<const pose<double>&>(p), retrieved_frame{mm.current_info(), first.action, first.moving});
-    for (std::size_t f = 1; f < n; ++f) {
-        const auto s = tl.at(double(f) * dt);
-        const auto& want = set_for(s);
-        if (&want != current) {
-            current = &want;
-            mm.set_candidates(want, preferred_for(s));
-            if (standing(s)) mm.hold(resting_frame(mm.database(), want));
-        }
-        const auto& info = mm.advance(target, p);
-        on_frame(static_cast<const pose<double>&>(p), retrieved_frame{info, s.action, s.moving});
+    while (!player.done()) {
+        const retrieved_frame f = player.next(p);
+        on_frame(static_cast<const pose<double>&>(p), f);
     }
 }
 
