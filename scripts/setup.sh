@@ -13,6 +13,7 @@ APT_PACKAGES=(
   clang libclang-rt-14-dev            # libFuzzer and the sanitizers
   emscripten                          # the WebAssembly build
   chromium                            # headless browser tests (driven by playwright-core)
+  blender                             # tests/cli: Blender 3.4 imports our GLB output headless
 )
 if [ "${1:-}" = "--train" ]; then
   # tools/train/ (/usr/bin/python3): torch 1.13, onnx for the export; without the pthread OpenBLAS torch

@@ -33,7 +33,8 @@ s2m_add_test_suite(test_core SOURCES
   core/test_forward_kinematics.cpp core/test_character_frame.cpp core/test_two_bone_ik.cpp)
 
 s2m_add_test_suite(test_io SOURCES
-  io/test_bvh_reader.cpp io/test_bvh_writer.cpp io/test_bvh_malformed.cpp io/test_numbers.cpp io/test_scene.cpp io/test_schedule.cpp io/test_trajectory.cpp)
+  io/test_bvh_reader.cpp io/test_bvh_writer.cpp io/test_bvh_malformed.cpp io/test_numbers.cpp io/test_scene.cpp io/test_schedule.cpp io/test_trajectory.cpp
+  io/test_gltf_writer.cpp)
 
 s2m_add_test_suite(test_features SOURCES features/test_features.cpp)
 

@@ -29,3 +29,11 @@ endforeach()
 foreach(t follow_basic follow_errors)
   add_test(NAME cli_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/follow_tests.sh ${t} ${S2M_BIN} ${CLI_WORK}/${t})
 endforeach()
+
+# s2m convert to .glb: the Khronos validator on the fixtures and CMU takes (0 errors), Blender's importer
+# (an armature with a bone per joint, an action over every frame).
+foreach(t gltf_validate gltf_blender)
+  add_test(NAME cli_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gltf_tests.sh ${t} ${S2M_BIN} ${CLI_WORK}/${t}
+           ${PROJECT_SOURCE_DIR}/tests/fixtures ${S2M_SHARED_DIR}/data/cmu-sample)
+endforeach()
+set_tests_properties(cli_gltf_blender PROPERTIES TIMEOUT 300)
