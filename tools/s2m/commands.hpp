@@ -24,6 +24,7 @@ registered add_path(CLI::App& app);
 registered add_plan(CLI::App& app);
 registered add_schedule(CLI::App& app);
 registered add_follow(CLI::App& app);
+registered add_generate(CLI::App& app);
 
 /// A finite number, surrounding blanks and a leading '+' allowed; false for anything else.
 bool parse_number(std::string_view s, double& v);

@@ -119,4 +119,45 @@ inline void write_file_atomic(const std::filesystem::path& path, std::string_vie
     }
 }
 
+/// An output file written as a stream under a temporary name beside `path`, renamed onto `path` by
+/// commit(); destroyed uncommitted (an error, an interruption), it removes the temporary file, so
+/// nothing partial is ever left under the final name.
+class atomic_output {
+public:
+    explicit atomic_output(std::filesystem::path path) : path_(std::move(path)), tmp_(temporary_path_for(path_)) {
+        out_.open(tmp_, std::ios::binary | std::ios::trunc);
+        if (!out_) throw error(path_.string(), std::string("cannot write: ") + std::strerror(errno));
+    }
+    atomic_output(const atomic_output&) = delete;
+    atomic_output& operator=(const atomic_output&) = delete;
+    ~atomic_output() {
+        if (committed_) return;
+        out_.close();
+        std::error_code ignore;
+        std::filesystem::remove(tmp_, ignore);
+    }
+
+    std::ostream& stream() noexcept { return out_; }
+    const std::filesystem::path& path() const noexcept { return path_; }
+    /// Throws if a write failed so far (disk full), naming the file.
+    void check() const {
+        if (!out_) throw error(path_.string(), "write failed (disk full?)");
+    }
+    /// Flushes, closes and renames onto the final name.
+    void commit() {
+        out_.flush();
+        check();
+        out_.close();
+        std::error_code ec;
+        std::filesystem::rename(tmp_, path_, ec);
+        if (ec) throw error(path_.string(), "cannot write: " + ec.message());
+        committed_ = true;
+    }
+
+private:
+    std::filesystem::path path_, tmp_;
+    std::ofstream out_;
+    bool committed_ = false;
+};
+
 }  // namespace s2m::io

@@ -41,6 +41,14 @@ struct action_candidates {
     bool matched = true;               ///< false: no clip fits the text; the character stands
     float similarity = 0;              ///< best text similarity
     std::string warning;               ///< why not matched
+    /// The text similarity of every clip in `move` and `act`, by clip index (for the report).
+    std::vector<clip_similarity> scores;
+
+    float similarity_of(std::uint32_t clip_index) const noexcept {
+        const auto it = std::lower_bound(scores.begin(), scores.end(), std::size_t(clip_index),
+                                         [](const clip_similarity& s, std::size_t c) { return s.clip < c; });
+        return it != scores.end() && it->clip == clip_index ? it->similarity : 0.0f;
+    }
 };
 
 struct retrieval_options {
@@ -101,6 +109,12 @@ std::vector<action_candidates> plan_candidates(const motion_database& db, const 
             c.move = detail::walks_in_styles(db, styles);
             if (!set.matched) c.act = c.move;
         }
+        for (const auto* list : {&c.move, &c.act})
+            for (auto k : *list) c.scores.push_back({k, scores[k]});
+        std::sort(c.scores.begin(), c.scores.end(), [](const clip_similarity& x, const clip_similarity& y) { return x.clip < y.clip; });
+        c.scores.erase(std::unique(c.scores.begin(), c.scores.end(),
+                                   [](const clip_similarity& x, const clip_similarity& y) { return x.clip == y.clip; }),
+                       c.scores.end());
         out.push_back(std::move(c));
     }
     return out;
