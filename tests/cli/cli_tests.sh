@@ -16,9 +16,9 @@ usage)
   expect_error 2 "usage" "$s2m" convert --out "$work/x.bvh"
   expect_error 2 "usage" "$s2m" info
   expect_error 2 "--unit" "$s2m" info --unit furlong "$fixtures/bvh/good/minimal.bvh"
-  expect_error 2 "$work/x.glb" "$s2m" convert --in "$fixtures/bvh/good/minimal.bvh" --out "$work/x.glb"
+  expect_error 2 "$work/x.fbx" "$s2m" convert --in "$fixtures/bvh/good/minimal.bvh" --out "$work/x.fbx"
   expect_error 2 "/nonexistent.bvh" "$s2m" info /nonexistent.bvh
-  [ ! -e "$work/x.bvh" ] && [ ! -e "$work/x.glb" ] || fail "an output file was left behind"
+  [ ! -e "$work/x.bvh" ] && [ ! -e "$work/x.fbx" ] || fail "an output file was left behind"
   ;;
 info)
   fixtures=$1

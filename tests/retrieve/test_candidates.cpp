@@ -22,11 +22,18 @@ TEST_CASE("candidates: a known motion keeps its clips, an unknown one is reporte
     const auto bow = select_candidates(db, match.top_k("bowed to thank him", 16));
     REQUIRE(bow.matched);
     REQUIRE(!bow.clips.empty());
-    CHECK(bow.clips.size() + bow.outliers.size() == 16);
+    CHECK(bow.clips.size() + bow.outliers.size() <= 16);
+    for (float sim : bow.similarity) CHECK(sim >= 0.5f * bow.similarity.front());
     CHECK(db.clips[bow.clips.front()].labels.content == "bow");
     std::size_t bows = 0;
     for (auto c : bow.clips) bows += db.clips[c].labels.content == "bow";
     CHECK(bows * 10 >= bow.clips.size() * 8);  // mostly bows (a "call" clip's text also bends forward)
+
+    // The default database has few dances: the top 16 by text are filled with walks of a tenth of
+    // the similarity, which the relative cut keeps out (else matching picks them for their pose).
+    const auto dance = select_candidates(db, match.top_k("dance", 16));
+    REQUIRE(dance.matched);
+    for (auto c : dance.clips) CHECK(db.clips[c].labels.content.rfind("dance", 0) == 0);
 
     const auto eat = select_candidates(db, match.top_k("ate a hot dog", 16));
     CHECK_FALSE(eat.matched);

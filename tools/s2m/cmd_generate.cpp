@@ -324,7 +324,9 @@ int run_batch(const options& o) {
             if (!o.quiet) std::fprintf(stderr, "%s: %s done\n", where.c_str(), sid.c_str());
         } catch (const s2m::error& e) {
             ++failed;
-            std::fprintf(stderr, "error: %s\n", e.what());
+            // Every message names the record's line, also when the error is in a file it names.
+            const std::string what = e.what();
+            std::fprintf(stderr, "error: %s\n", (what.rfind(where, 0) == 0 ? what : where + ": " + what).c_str());
         }
     }
     if (!o.quiet || failed) std::fprintf(stderr, "batch: %zu done, %zu failed (shard %zu/%zu)\n", done, failed, shard, shards);

@@ -10,7 +10,8 @@
 // per-dimension median of those means (robust to the outliers themselves); a clip whose distance to
 // it exceeds median + `outlier_mads` * 1.4826 * MAD of the distances (a robust z-score above 3 by
 // default) is removed. With fewer than `min_for_outliers` candidates nothing is removed.
-// A text whose best similarity is under `min_similarity` has no acceptable clip: `matched` is false.
+// A text whose best similarity is under `min_similarity` has no acceptable clip: `matched` is false;
+// clips under `relative_similarity` times the best are not candidates.
 #pragma once
 
 #include <s2m/db/motion_database.hpp>
@@ -29,6 +30,11 @@ struct candidate_options {
     float min_similarity = 0.15f;     ///< below this the text matched nothing
     double outlier_mads = 3.0;        ///< robust z-score above which a clip is an outlier
     std::size_t min_for_outliers = 5; ///< fewer candidates: keep them all
+    /// A clip is a candidate only if its similarity is at least this share of the best one (and at
+    /// least min_similarity): the top-K1 of a content the database has few clips of would otherwise
+    /// be filled with unrelated clips, and matching would pick them for their pose (measured on the
+    /// default story: a third of "dance" frames were walks before this cut).
+    float relative_similarity = 0.5f;
 };
 
 struct candidate_set {
@@ -50,7 +56,9 @@ inline candidate_set select_candidates(const motion_database& db, const std::vec
         out.warning = b;
         return out;
     }
-    const std::size_t n = std::min(ranked.size(), o.k1);
+    const float cut = std::max(o.min_similarity, o.relative_similarity * ranked.front().similarity);
+    std::size_t n = std::min(ranked.size(), o.k1);
+    while (n > 1 && ranked[n - 1].similarity < cut) --n;   // ranked is best first
     // Pose groups' values in a feature row.
     std::vector<std::size_t> dims;
     for (std::size_t g = 0; g < db.layout.groups.size(); ++g)
