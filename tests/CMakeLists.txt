@@ -56,6 +56,8 @@ s2m_add_test_suite(test_blend SOURCES blend/test_inertialization.cpp)
 
 s2m_add_test_suite(test_metrics SOURCES metrics/test_quality.cpp)
 
+s2m_add_test_suite(test_pipeline SOURCES pipeline/test_pipeline.cpp)
+
 s2m_add_test_suite(test_nn SOURCES nn/test_kernels.cpp nn/test_safetensors.cpp nn/test_pmt.cpp)
 
 # Real motion capture: the Bandai archives are unpacked into the build tree once (ctest fixtures),

@@ -23,6 +23,8 @@
 #include <chrono>
 #include <concepts>
 #include <functional>
+#include <limits>
+#include <vector>
 
 namespace s2m {
 
@@ -34,8 +36,23 @@ concept motion_sink = requires(S& s, const stream_frame& f, const motion_segment
     s.segment(seg);
 };
 
+/// Did the character get to an action's place: the least distance of the Hips' ground projection to
+/// its target from the planned arrival until `arrival_window` seconds later.
+struct arrival {
+    std::size_t action = 0;
+    std::size_t frame = 0;        ///< the frame of the least distance
+    double distance = 0;          ///< m
+    bool reached = false;         ///< distance <= arrival_tolerance
+};
+
+struct arrival_options {
+    double window = 2.0;          ///< seconds after the planned arrival
+    double tolerance = 1.0;       ///< m: within it the place counts as reached
+};
+
 struct generation_result {
     motion_quality quality;       ///< the spec's measures against the planned trajectory
+    std::vector<arrival> arrivals;   ///< one per action with a target, in timeline order
     std::size_t frame_count = 0;
     double retrieval_ms = 0;      ///< making the frames (matching, inertialisation, FK)
     double sink_ms = 0;           ///< the sink's share (formatting and writing)
@@ -47,16 +64,36 @@ using progress_callback = std::function<void(std::size_t done, std::size_t total
 /// Plays a plan into a sink; one motion_stream, the quality measured on the way.
 template <motion_sink Sink>
 generation_result generate_motion(const motion_database& db, const story_plan& plan, const pipeline_options& o,
-                                  Sink& sink, const progress_callback& progress = {}, std::size_t progress_every = 30) {
+                                  Sink& sink, const progress_callback& progress = {}, std::size_t progress_every = 30,
+                                  const arrival_options& ao = {}) {
     using clock = std::chrono::steady_clock;
     generation_result r;
     motion_stream stream(db, plan, o);
     quality_accumulator quality(quality_joints::for_skeleton(db.skel), stream.frame_time());
+    // Arrival windows, in timeline order (arrivals only grow, so one cursor walks them).
+    struct window { std::size_t first, last; vec2d target; };
+    std::vector<window> windows;
+    for (const auto& a : plan.timeline.actions()) {
+        if (!a.target) continue;
+        const auto f0 = std::size_t(std::llround(a.t_arrive / stream.frame_time()));
+        const auto f1 = std::size_t(std::llround((a.t_arrive + ao.window) / stream.frame_time()));
+        windows.push_back({f0, f1, vec2d(a.target->x, a.target->z)});
+        r.arrivals.push_back({a.index, f0, std::numeric_limits<double>::infinity(), false});
+    }
+    const std::size_t hips = quality_joints::for_skeleton(db.skel).hips;
+    std::size_t first_open = 0;
     double sink_s = 0;
     const auto t0 = clock::now();
     while (!stream.done()) {
         const stream_frame& f = stream.next();
         quality.add(f.positions, &f.planned);
+        while (first_open < windows.size() && windows[first_open].last < f.index) ++first_open;
+        for (std::size_t w = first_open; w < windows.size() && windows[w].first <= f.index; ++w) {
+            if (f.index > windows[w].last) continue;
+            const vec3d& h = f.positions[hips];
+            const double d = std::hypot(h.x() - windows[w].target.x(), h.z() - windows[w].target.y());
+            if (d < r.arrivals[w].distance) r.arrivals[w].distance = d, r.arrivals[w].frame = f.index;
+        }
         const auto s0 = clock::now();
         if (f.closed) sink.segment(*f.closed);
         sink.frame(f);
@@ -71,6 +108,7 @@ generation_result generate_motion(const motion_database& db, const story_plan& p
     if (progress) progress(stream.frame_count(), stream.frame_count());
     const double total = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
     r.quality = quality.result();
+    for (auto& a : r.arrivals) a.reached = a.distance <= ao.tolerance;
     r.frame_count = stream.frame_count();
     r.sink_ms = sink_s * 1e3;
     r.retrieval_ms = total - r.sink_ms;

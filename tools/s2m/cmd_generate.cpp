@@ -68,6 +68,12 @@ void check_story_text(std::string_view text, const std::string& name) {
     if (blank) throw s2m::error(name, "the story is empty");
 }
 
+std::string arrival_warning(const arrival& a) {
+    char b[128];
+    std::snprintf(b, sizeof b, "action %zu: the character came no nearer than %.2f m to its place", a.action, a.distance);
+    return b;
+}
+
 /// The BVH, GLB and report of one generation, streamed; nothing appears under the final names
 /// until commit().
 class output_files {
@@ -113,7 +119,7 @@ public:
         if (report_) report_->segment(s);
     }
 
-    void commit(const motion_quality& q, generation_timing t, clock_type::time_point start) {
+    void commit(const generation_result& r, generation_timing t, clock_type::time_point start) {
         const auto w0 = clock_type::now();
         if (bvh_) bvh_->check();
         if (glb_) glb_->finish(*glb_path_);
@@ -121,7 +127,15 @@ public:
         t.write += ms_since(w0);
         t.total = ms_since(start);
         if (report_) {
-            report_->finish(q, t);
+            nlohmann::ordered_json arrivals = nlohmann::ordered_json::array();
+            for (const auto& a : r.arrivals) {
+                arrivals.push_back({{"action", a.action}, {"frame", a.frame}, {"distance", round4(a.distance)}, {"reached", a.reached}});
+            }
+            std::vector<std::string> warnings;
+            for (const auto& a : r.arrivals)
+                if (!a.reached)
+                    warnings.push_back(arrival_warning(a));
+            report_->finish(r.quality, t, arrivals, warnings);
             report_file_->commit();
         }
     }
@@ -220,7 +234,7 @@ public:
         t.path = plan.timing.path;
         t.retrieval = plan.timing.candidates + r.retrieval_ms;
         t.write = r.sink_ms;
-        out.commit(r.quality, t, start);
+        out.commit(r, t, start);
     }
 
 private:

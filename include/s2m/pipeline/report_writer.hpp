@@ -77,7 +77,9 @@ public:
         *out_ << (segments_++ ? "," : "") << e.dump();
     }
 
-    void finish(const motion_quality& q, const generation_timing& t, const std::vector<std::string>& more_warnings = {}) {
+    /// `arrivals`: pipeline.hpp's per-place result as {action, frame, distance, reached} objects.
+    void finish(const motion_quality& q, const generation_timing& t, const nlohmann::ordered_json& arrivals = nlohmann::ordered_json::array(),
+                const std::vector<std::string>& more_warnings = {}) {
         using json = nlohmann::ordered_json;
         *out_ << "],\"planned_trajectory\":[";
         std::string line;
@@ -95,6 +97,7 @@ public:
         json tail;
         tail["quality"] = {{"trajectory_error", r4(q.trajectory_error)}, {"physics_error", r4(q.physics_error)},
                            {"foot_skating", r4(q.foot_skating)}, {"joint_jump", r4(q.joint_jump)}};
+        tail["arrivals"] = arrivals;
         tail["timing_ms"] = {{"schedule", r4(t.schedule)}, {"path", r4(t.path)}, {"retrieval", r4(t.retrieval)},
                              {"blend", r4(t.blend)}, {"write", r4(t.write)}, {"total", r4(t.total)}};
         std::vector<std::string> w = plan_->warnings;
