@@ -37,6 +37,9 @@ namespace s2m {
 struct action_candidates {
     std::vector<std::uint32_t> move;   ///< locomotion clips for the action's moving spans
     std::vector<std::uint32_t> move_preferred;   ///< of those, the ones the text named best
+    /// `move` with walking turns, for a move that has none (a run) while the character faces away
+    /// from its path; empty when `move` turns by itself.
+    std::vector<std::uint32_t> move_turning;
     std::vector<std::uint32_t> act;    ///< clips for its in-place span (non-locomotion actions)
     bool matched = true;               ///< false: no clip fits the text; the character stands
     float similarity = 0;              ///< best text similarity
@@ -59,6 +62,8 @@ struct retrieval_options {
     /// walk's speed) followed "walk slowly" worse (20 m off) than the normal walks at their own pace
     /// (0.7 m off on arrival).
     bool match_speed = false;
+    /// Add walking turns to moves whose clips have none (runs, dashes): see plan_candidates.
+    bool turns_for_moves = true;
 };
 
 namespace detail {
@@ -89,8 +94,24 @@ std::vector<action_candidates> plan_candidates(const motion_database& db, const 
             const auto choice = o.match_speed ? choose_locomotion(db, scores, o.locomotion, speeds, a.speed.typical)
                                               : choose_locomotion(db, scores, o.locomotion);
             c.move = choice.clips;
-            c.move_preferred = choice.preferred;
+            c.move_preferred = choice.preferred.empty() ? choice.clips : choice.preferred;
             c.similarity = choice.best_similarity;
+            // Runs and dashes have no turning takes: a run that starts facing away from its path
+            // runs off (measured: 20 m off on a story set's "then I run to the cafe" after a dance).
+            // move_turning adds walking turns; the player uses it while the character faces away
+            // from where the path goes (timeline_player).
+            if (o.turns_for_moves) {
+                const bool turns = std::any_of(c.move.begin(), c.move.end(), [&](std::uint32_t k) {
+                    return db.clips[k].labels.content.rfind("walk-turn", 0) == 0;
+                });
+                if (!turns) {
+                    std::vector<std::string> styles;
+                    for (auto k : c.move_preferred) styles.push_back(db.clips[k].labels.style);
+                    c.move_turning = c.move;
+                    for (auto k : detail::walks_in_styles(db, styles))
+                        if (db.clips[k].labels.content.rfind("walk-turn", 0) == 0) c.move_turning.push_back(k);
+                }
+            }
         } else {
             const auto set = select_candidates(db, top_k(scores, o.candidates.k1), o.candidates);
             c.similarity = set.similarity.empty() ? 0.0f : set.similarity.front();
@@ -109,7 +130,7 @@ std::vector<action_candidates> plan_candidates(const motion_database& db, const 
             c.move = detail::walks_in_styles(db, styles);
             if (!set.matched) c.act = c.move;
         }
-        for (const auto* list : {&c.move, &c.act})
+        for (const auto* list : {&c.move, &c.act, &c.move_turning})
             for (auto k : *list) c.scores.push_back({k, scores[k]});
         std::sort(c.scores.begin(), c.scores.end(), [](const clip_similarity& x, const clip_similarity& y) { return x.clip < y.clip; });
         c.scores.erase(std::unique(c.scores.begin(), c.scores.end(),
@@ -174,11 +195,24 @@ private:
     timeline_target target_;
     std::size_t n_ = 0, f_ = 0;
     const std::vector<std::uint32_t>* current_ = nullptr;
+    bool turning_ = false;
 
     const action_candidates& of(const schedule::timeline_sample& s) const { return cands_[std::min(s.action, cands_.size() - 1)]; }
-    const std::vector<std::uint32_t>& set_for(const schedule::timeline_sample& s) const {
+    const std::vector<std::uint32_t>& set_for(const schedule::timeline_sample& s) {
         const auto& c = of(s);
-        return s.moving || c.act.empty() ? c.move : c.act;
+        if (!(s.moving || c.act.empty())) return c.act;
+        if (c.move_turning.empty() || !s.moving) return c.move;
+        // Facing away from where the path goes half a second ahead: turn on walking turns first
+        // (with hysteresis, so the set does not flicker at the threshold).
+        const auto ahead = tl_->at(double(f_) * mm_->frame_time() + 0.5).position;
+        const vec2d to(ahead.x - mm_->character().position.x(), ahead.z - mm_->character().position.y());
+        const double len = to.norm();
+        if (len > 0.2) {
+            const double cos_angle = to.dot(mm_->character().facing) / (len * mm_->character().facing.norm());
+            if (cos_angle < 0.5) turning_ = true;          // more than 60 degrees away
+            else if (cos_angle > 0.94) turning_ = false;   // within 20 degrees
+        }
+        return turning_ ? c.move_turning : c.move;
     }
     std::span<const std::uint32_t> preferred_for(const schedule::timeline_sample& s) const {
         const auto& c = of(s);
