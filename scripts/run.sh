@@ -1,26 +1,25 @@
 #!/usr/bin/env bash
-# The main job on the built-in defaults: installs what is missing, builds, and runs s2m.
-# Until the story-to-motion pipeline (s2m generate) lands, the main job runs the stages that exist on
-# the built-in story, scene and database: the schedule of the story (out.schedule.json) and its
-# timeline with the planned trajectory (out.plan.json), then reads a real take and writes it back
-# (out.bvh).
+# The main job on the built-in defaults: installs what is missing, builds, and runs
+# `s2m generate`: the built-in story on the built-in scene with the built-in database, written to
+# out.bvh (Bandai skeleton, centimeters), out.glb (binary glTF, meters) and out.report.json; then
+# prints the story's schedule as it was acted out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh
-build/bin/s2m schedule >out.schedule.json
-build/bin/s2m plan --schedule out.schedule.json >out.plan.json
+build/bin/s2m generate
 node -e '
-  const s = require("./out.schedule.json"), p = require("./out.plan.json");
-  console.log("schedule of the built-in story (out.schedule.json):");
-  for (const a of p.actions)
-    console.log(`  ${a.t_begin.toFixed(1).padStart(6)}-${a.t_end.toFixed(1).padStart(6)} s  ${a.text}` +
-                (a.location ? ` @ ${a.location}` : "") + (a.locomotion ? ` (${a.content}, ${a.speed} m/s)` : "") +
-                (s.actions[a.index].unmatched ? "  [no such motion in the database]" : ""));
-  console.log(`timeline: ${p.duration} s, ${p.frame_count} frames at ${p.fps} fps (out.plan.json)`);
+  const r = require("./out.report.json");
+  console.log(`out.bvh, out.glb, out.report.json: ${r.frame_count} frames at ${r.fps} fps (${(r.frame_count / r.fps).toFixed(1)} s), ` +
+              `generated in ${r.timing_ms.total.toFixed(0)} ms`);
+  for (const a of r.actions) {
+    const frames = {};
+    for (const s of r.segments) if (s.action === a.index && s.moving === a.locomotion) frames[s.content] = (frames[s.content] || 0) + s.end_frame - s.start_frame;
+    const played = Object.entries(frames).sort((x, y) => y[1] - x[1]).map(([c]) => c).slice(0, 2).join(", ");
+    console.log(`  ${(a.start_frame / r.fps).toFixed(1).padStart(6)}-${(a.end_frame / r.fps).toFixed(1).padStart(6)} s  ${a.text}` +
+                (a.location ? ` @ ${a.location}` : "") + (a.matched ? `  (${played})` : "  [no such motion: standing]"));
+  }
+  const q = r.quality;
+  console.log(`quality: trajectory error ${q.trajectory_error} m, physics error ${q.physics_error} m, foot skating ${q.foot_skating}, largest joint jump ${q.joint_jump} m`);
+  for (const w of r.warnings) console.log(`warning: ${w}`);
 '
-take=../shared/data/cmu-sample/131_03.bvh
-if [ -f "$take" ]; then
-  build/bin/s2m convert --in "$take" --out out.bvh
-  build/bin/s2m info out.bvh
-fi
