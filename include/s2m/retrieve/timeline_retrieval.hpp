@@ -30,9 +30,25 @@
 #include <cmath>
 #include <span>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace s2m {
+
+/// Which way a move's clips travel relative to the way the character faces.
+enum class travel_direction { forward, backward, leftward, rightward };
+
+/// The facing that makes a clip travelling `d` go along `tangent` (unit, ground x z). The character
+/// frame's +X is its left (core/character_frame.hpp), so a leftward step faces the tangent turned right.
+inline vec2d facing_for_travel(const vec2d& tangent, travel_direction d) noexcept {
+    switch (d) {
+    case travel_direction::backward: return -tangent;
+    case travel_direction::leftward: return {-tangent.y(), tangent.x()};
+    case travel_direction::rightward: return {tangent.y(), -tangent.x()};
+    default: return tangent;
+    }
+}
 
 struct action_candidates {
     std::vector<std::uint32_t> move;   ///< locomotion clips for the action's moving spans
@@ -40,6 +56,9 @@ struct action_candidates {
     /// `move` with walking turns, for a move that has none (a run) while the character faces away
     /// from its path; empty when `move` turns by itself.
     std::vector<std::uint32_t> move_turning;
+    /// A move whose text asks for walking backwards or side steps travels that way (its clips are
+    /// those contents, the target facing turned to suit).
+    travel_direction travel = travel_direction::forward;
     std::vector<std::uint32_t> act;    ///< clips for its in-place span (non-locomotion actions)
     bool matched = true;               ///< false: no clip fits the text; the character stands
     float similarity = 0;              ///< best text similarity
@@ -78,6 +97,30 @@ inline std::vector<std::uint32_t> walks_in_styles(const motion_database& db, con
     }
     return walks.empty() ? locomotion_clips(db) : walks;
 }
+/// Walking backwards and side steps: when the text's best clip is one of those contents (and better
+/// than every forward-locomotion clip), the move's candidates are that content's clips, the ones
+/// within 0.95 of the best preferred, and the character travels that way.
+inline bool sideways_or_backward(const motion_database& db, std::span<const float> scores, action_candidates& c) {
+    static constexpr std::pair<std::string_view, travel_direction> kinds[] = {
+        {"walk-back", travel_direction::backward}, {"walk-left", travel_direction::leftward}, {"walk-right", travel_direction::rightward}};
+    float best_forward = 0, best = 0;
+    std::size_t best_clip = db.clips.size();
+    for (auto k : locomotion_clips(db)) best_forward = std::max(best_forward, scores[k]);
+    for (std::size_t k = 0; k < db.clips.size(); ++k)
+        for (const auto& [content, dir] : kinds)
+            if (db.clips[k].labels.content == content && scores[k] > best) best = scores[k], best_clip = k;
+    if (best_clip == db.clips.size() || best <= best_forward) return false;
+    const std::string& content = db.clips[best_clip].labels.content;
+    for (const auto& [name, dir] : kinds)
+        if (content == name) c.travel = dir;
+    for (std::uint32_t k = 0; k < db.clips.size(); ++k) {
+        if (db.clips[k].labels.content != content) continue;
+        c.move.push_back(k);
+        if (scores[k] >= 0.95f * best) c.move_preferred.push_back(k);
+    }
+    c.similarity = best;
+    return true;
+}
 }  // namespace detail
 
 template <class Matcher>
@@ -90,7 +133,9 @@ std::vector<action_candidates> plan_candidates(const motion_database& db, const 
     for (const auto& a : actions) {
         action_candidates c;
         matcher.scores(a.text, scores);
-        if (a.locomotion) {
+        if (a.locomotion && detail::sideways_or_backward(db, scores, c)) {
+            // handled: c.move, c.travel set
+        } else if (a.locomotion) {
             const auto choice = o.match_speed ? choose_locomotion(db, scores, o.locomotion, speeds, a.speed.typical)
                                               : choose_locomotion(db, scores, o.locomotion);
             c.move = choice.clips;
@@ -148,12 +193,16 @@ struct retrieved_frame {
     bool moving = false;
 };
 
-/// The timeline's trajectory as a trajectory_target.
+/// The timeline's trajectory as a trajectory_target; on a move that travels backwards or sideways
+/// (action_candidates::travel) the facing is turned to suit.
 struct timeline_target {
     const schedule::timeline* tl;
+    std::span<const action_candidates> cands = {};
     target_sample operator()(double t) const {
         const auto s = tl->at(t);
-        return {vec2d(s.position.x, s.position.z), vec2d(s.facing.x, s.facing.z)};
+        vec2d facing(s.facing.x, s.facing.z);
+        if (s.moving && !cands.empty()) facing = facing_for_travel(facing, cands[std::min(s.action, cands.size() - 1)].travel);
+        return {vec2d(s.position.x, s.position.z), facing};
     }
 };
 
@@ -163,7 +212,7 @@ struct timeline_target {
 class timeline_player {
 public:
     timeline_player(motion_matcher& mm, const schedule::timeline& tl, std::span<const action_candidates> cands)
-        : mm_(&mm), tl_(&tl), cands_(cands), target_{&tl},
+        : mm_(&mm), tl_(&tl), cands_(cands), target_{&tl, cands},
           n_(cands.empty() ? 0 : std::size_t(std::llround(tl.duration() / mm.frame_time())) + 1) {}
 
     /// round(duration * fps) + 1 frames (none without candidates).
