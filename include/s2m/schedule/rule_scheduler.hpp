@@ -417,12 +417,19 @@ private:
                 r.at = i;
                 return r;
             }
+            // "went on to the flower stall", "came back to the bench": going somewhere is a walk there.
+            if (is_any(base, {"go", "come", "head", "return"}) && heads_to_place(t, i)) return as_walk(reading_at(t, i, base));
             if (is_any(base, {"do", "decide", "start", "begin", "continue", "try", "want", "seem", "keep", "get", "let",
                               "make", "like", "love", "need", "plan", "manage", "finish", "stop", "go", "learn", "hope"})) {
                 if (!light) light = i;
                 continue;
             }
-            return reading_at(t, i, base);
+            verb_reading v = reading_at(t, i, base);
+            // A verb that is no motion the database has but heads somewhere ("stormed over to the
+            // crane"): the character walks there.
+            if (heads_to_place(t, i) && (!v.action || (!known_motion(v.lemma) && !travel_.classify(v.lemma).locomotion)))
+                return as_walk(std::move(v));
+            return v;
         }
         if (light) {
             const auto lemma = lex_->lemmas(t[*light].lower, part_of_speech::verb);
@@ -521,6 +528,23 @@ private:
         for (std::size_t k = 0; k < std::min<std::size_t>(3, senses.size()); ++k)
             r.positional = r.positional || is_any(lex_->lexname(senses[k]), {"verb.stative", "verb.contact"});
         return r;
+    }
+
+    /// The verb at `i` is followed by a way to a place: an optional particle, then to / toward(s) /
+    /// into / across, then a determiner ("over to the cargo crane", "on to the flower stall").
+    static bool heads_to_place(const std::vector<token>& t, std::size_t i) {
+        std::size_t k = i + 1;
+        while (k < t.size() && k <= i + 2 && is_any(t[k].lower, {"on", "over", "back", "off", "away", "out", "straight", "down", "up", "right"}))
+            ++k;
+        if (k + 1 >= t.size() || !is_any(t[k].lower, {"to", "toward", "towards", "into", "across"})) return false;
+        return is_any(t[k + 1].lower, {"the", "a", "an", "his", "her", "their", "our", "my", "your", "its"});
+    }
+    static verb_reading as_walk(verb_reading v) {
+        v.lemma = "walk";
+        v.words = 1;
+        v.action = true;
+        v.positional = false;
+        return v;
     }
 
     static bool subject_before(const std::vector<token>& t, std::size_t verb) {
