@@ -42,6 +42,8 @@ struct motion_quality {
     double physics_error = 0;     ///< mean float + penetration of the lowest foot joint, m
     double foot_skating = 0;      ///< fraction of Toes-contact frames that slid, averaged over both feet
     double joint_jump = 0;        ///< largest distance a joint moves between two frames, m
+    std::size_t joint_jump_frame = 0;   ///< where: the later of the two frames
+    std::size_t joint_jump_joint = 0;   ///< and which joint
     std::size_t frames = 0;
 };
 
@@ -80,8 +82,10 @@ public:
                 }
             }
             if (previous_.size() == frame.size())
-                for (std::size_t joint = 0; joint < frame.size(); ++joint)
-                    jump_ = std::max(jump_, (frame[joint].template cast<double>() - previous_[joint]).norm());
+                for (std::size_t joint = 0; joint < frame.size(); ++joint) {
+                    const double d = (frame[joint].template cast<double>() - previous_[joint]).norm();
+                    if (d > jump_) jump_ = d, jump_frame_ = frames_, jump_joint_ = joint;
+                }
         }
         if (previous_.size() != frame.size()) previous_.resize(frame.size());
         for (std::size_t joint = 0; joint < frame.size(); ++joint) previous_[joint] = frame[joint].template cast<double>();
@@ -101,6 +105,8 @@ public:
             ratio += contact_[side] ? double(slid_[side]) / double(contact_[side]) : 0.0;
         q.foot_skating = ratio / 2.0;
         q.joint_jump = jump_;
+        q.joint_jump_frame = jump_frame_;
+        q.joint_jump_joint = jump_joint_;
         return q;
     }
 
@@ -110,7 +116,7 @@ private:
     double skate_;
     double traj_ = 0, phys_ = 0, jump_ = 0;
     bool has_desired_ = false;
-    std::size_t frames_ = 0;
+    std::size_t frames_ = 0, jump_frame_ = 0, jump_joint_ = 0;
     std::array<std::size_t, 2> contact_{}, slid_{};
     std::array<vec3d, 2> toes_{vec3d::Zero(), vec3d::Zero()};
     std::vector<vec3d> previous_;   // the previous frame's positions (joint jump)

@@ -96,7 +96,8 @@ public:
         }
         json tail;
         tail["quality"] = {{"trajectory_error", r4(q.trajectory_error)}, {"physics_error", r4(q.physics_error)},
-                           {"foot_skating", r4(q.foot_skating)}, {"joint_jump", r4(q.joint_jump)}};
+                           {"foot_skating", r4(q.foot_skating)}, {"joint_jump", r4(q.joint_jump)},
+                           {"joint_jump_frame", q.joint_jump_frame}, {"joint_jump_joint", db_->skel.names[q.joint_jump_joint]}};
         tail["arrivals"] = arrivals;
         tail["timing_ms"] = {{"schedule", r4(t.schedule)}, {"path", r4(t.path)}, {"retrieval", r4(t.retrieval)},
                              {"blend", r4(t.blend)}, {"write", r4(t.write)}, {"total", r4(t.total)}};
