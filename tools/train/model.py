@@ -192,6 +192,15 @@ def save(model, path):
     write_safetensors(path, model.state_dict(), model.metadata())
 
 
+def save_with_metadata(model, path, extra):
+    """save() plus more metadata keys: strings as they are, anything else as JSON (e.g. the trainer's
+    "state_layout"). The tensor names and the keys save() writes stay the same."""
+    meta = dict(model.metadata())
+    for k, v in extra.items():
+        meta[k] = v if isinstance(v, str) else json.dumps(v, separators=(",", ":"))
+    write_safetensors(path, model.state_dict(), meta)
+
+
 def load(path):
     tensors, meta = read_safetensors(path)
     d = tensors["encoder.2.weight"].shape[0]

@@ -1,0 +1,399 @@
+#!/usr/bin/python3
+"""Trains the Progressive Mask Transformer (Story-to-Motion appendix A) and its ablations on the packed
+Bandai train takes (tools/train/pack.py), resumably.
+
+  /usr/bin/python3 tools/train/train.py --model full --windows 300000 --minutes 150 --checkpoint build/train/ckpt
+  /usr/bin/python3 tools/train/train.py --model full --checkpoint build/train/ckpt --export-only   # weights + ONNX
+
+Models (same size and windows; only the schedule of the attention mask differs):
+  full     r = 3 passes of one network, pass i of r hides the central (1 - i/r) of the frames to
+           generate (the first pass all of them), the step embedding tells the pass; loss on every pass
+  context  the paper's "Context Transformer" row (Qin et al. 2022): one pass, every frame to generate
+           hidden in every layer
+  layer    "without progressive generation": one pass, layer l of L hides the central (1 - l/L)
+
+Windows (tools/train/windows.py): 10 context frames, n frames to generate drawn uniformly from 5..70
+per batch (so a batch has one shape, T = n + 11 tokens), one target frame; canonical frame; the frames
+to generate start as SLERP / linear interpolation; features normalised by the train set's mean/std.
+Each network predicts a residual over its pass's input, with the output layer initialised to zero:
+before training it reproduces the interpolation exactly.
+
+Losses (appendix A, all on the frames to generate; the velocity terms also on the step into the target
+frame), in meters and 6D units:
+  state     1.0 smooth-L1 rotations (6D) + 1.0 smooth-L1 root position + 0.1 L1 contacts
+  position  1.0 smooth-L1 FK joint positions + 0.5 L1 of the joint velocity error (smoothness; Qin et
+            al. 2022's code penalises the raw speed instead, which slows motion down)
+  foot      0.25 L1 of the Foot/Toes velocities times the predicted contact (clamped to 0..1, no
+            gradient into the contact, as Qin et al. 2022)
+  smooth-L1 threshold 0.01 (1 cm, 0.01 in 6D). With r passes each pass's output gets the loss, weight
+  proportional to its index + 1 (1/6, 2/6, 3/6 for r = 3): the paper has every iteration produce a whole
+  motion that the next refines but gives no weights; the last pass is what is used, so it weighs most.
+Adam (0.9, 0.999), learning rate 1e-3 after a linear warm-up over 16k windows, cosine decay to 1e-4
+at --windows; gradient norm clipped to 1; no dropout.
+
+Checkpoint DIR/NAME.pt (NAME = --name, default the model): model, optimizer, schedule, RNG states,
+windows seen, loss log; written atomically every --save-minutes and at the end, together with
+DIR/NAME.safetensors (model.save's tensors and metadata plus "state_layout", "training", "license").
+On resume the architecture comes from the checkpoint.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+import time
+
+_blas = None
+for i, arg in enumerate(sys.argv):
+    if arg == "--blas-threads" and i + 1 < len(sys.argv):
+        _blas = sys.argv[i + 1]
+    elif arg.startswith("--blas-threads="):
+        _blas = arg.split("=", 1)[1]
+os.environ["OPENBLAS_NUM_THREADS"] = _blas or os.environ.get("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+import torch  # noqa: E402
+import torch.nn.functional as F  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bandai as B  # noqa: E402
+import model as M  # noqa: E402
+import windows as W  # noqa: E402
+
+MODELS = {"full": dict(iterations=3, mask_schedule="iteration"),
+          "context": dict(iterations=1, mask_schedule="iteration"),
+          "layer": dict(iterations=1, mask_schedule="layer")}
+LOSS_WEIGHTS = dict(rot=1.0, root=1.0, contact=0.1, pos=1.0, smooth=0.5, foot=0.25)
+BETA = 0.01
+BETA_Z = 0.1  # smooth-L1 threshold of the z-scored position term
+POS_WEIGHT_Z = 0.45  # its weight: about 1 per meter for forward errors (std 0.45 m), more sideways and up
+CONTACT_IDX = [B.JOINTS.index(n) for n in B.CONTACT_JOINTS]
+LICENSE = ("Trained on the Bandai Namco Research Motion Dataset (Kobayashi et al. 2023), CC BY-NC 4.0: "
+           "these weights are derived from it and carry the same license (non-commercial, attribution).")
+
+
+def keyframe_distances(generate):
+    """model.keyframe_distances on generate's device."""
+    b, t = generate.shape
+    idx = torch.arange(t, device=generate.device).expand(b, t)
+    known = ~generate
+    prev = torch.cummax(torch.where(known, idx, torch.zeros_like(idx)), dim=1).values
+    nxt = torch.where(known, idx, torch.full_like(idx, t - 1))
+    nxt = torch.flip(torch.cummin(torch.flip(nxt, [1]), dim=1).values, [1])
+    return torch.stack([idx - prev, nxt - idx], dim=-1).float()
+
+
+def attention_masks(generate, steps):
+    """model.attention_masks on generate's device."""
+    b, t = generate.shape
+    out = []
+    for s in range(steps):
+        hidden = M.central_hidden(generate, s, steps)
+        m = torch.where(hidden, torch.full(hidden.shape, M.HIDDEN_LOGIT, device=generate.device),
+                        torch.zeros(hidden.shape, device=generate.device))
+        out.append(m.unsqueeze(1).expand(b, t, t))
+    return torch.stack(out)
+
+
+class Network(M.ProgressiveMaskTransformer):
+    """model.ProgressiveMaskTransformer (same tensors, same function) whose bookkeeping tensors are made
+    on the weights' device, so that it also trains on a GPU."""
+
+    def rel_index(self, t):
+        i = torch.arange(t, device=self.rel_pos.device)
+        return i.unsqueeze(0) - i.unsqueeze(1) + self.max_tokens - 1
+
+    def masks_for(self, generate, passes):
+        if self.mask_schedule == "iteration":
+            return attention_masks(generate, passes)
+        if self.mask_schedule == "layer":
+            return attention_masks(generate, len(self.layers))
+        return None
+
+    def forward(self, x, kd=None, masks=None, passes=None, all_passes=False):
+        if kd is None:
+            kd = keyframe_distances(x[..., -1] > 0.5)
+        return super().forward(x, kd, masks, passes, all_passes)
+
+
+def load_checkpoint(path):
+    try:
+        return torch.load(path, map_location="cpu", weights_only=False)
+    except TypeError:  # a torch without weights_only
+        return torch.load(path, map_location="cpu")
+
+
+def build_model(arch):
+    kind = MODELS[arch["model"]]
+    m = Network(W.STATE, d_model=arch["d_model"], heads=arch["heads"], layers=arch["layers"],
+                                     ffn=arch["ffn"], max_tokens=W.MAX_TOKENS, iterations=kind["iterations"],
+                                     kpe_hidden=arch["kpe_hidden"], mask_schedule=kind["mask_schedule"])
+    with torch.no_grad():  # start exactly at the placeholder
+        m.decoder[2].weight.zero_()
+        m.decoder[2].bias.zero_()
+    return m
+
+
+def plain_model(arch):
+    """The same network as model.ProgressiveMaskTransformer itself (for the weights file and ONNX)."""
+    kind = MODELS[arch["model"]]
+    return M.ProgressiveMaskTransformer(W.STATE, d_model=arch["d_model"], heads=arch["heads"], layers=arch["layers"],
+                                        ffn=arch["ffn"], max_tokens=W.MAX_TOKENS, iterations=kind["iterations"],
+                                        kpe_hidden=arch["kpe_hidden"], mask_schedule=kind["mask_schedule"])
+
+
+def pass_weights(r):
+    w = [i + 1.0 for i in range(r)]
+    return [v / sum(w) for v in w]
+
+
+def window_losses(win, outs, mean, std, weights=LOSS_WEIGHTS, pos_scale=None):
+    """outs: list of the passes' normalised outputs [B, T, S]. -> (total, dict of the last pass's terms).
+    pos_scale [J, 3]: the position term's errors are divided by it (None: meters)."""
+    t = win.x.shape[1]
+    sl = slice(W.CONTEXT, t - 1)
+    gt = win.state
+    gvel = win.gp[:, W.CONTEXT:] - win.gp[:, W.CONTEXT - 1:-1]
+    total, terms = 0.0, {}
+    for pw, out in zip(pass_weights(len(outs)), outs):
+        st = out * std + mean
+        _, _, gp = win.positions_of_state(st)
+        vel = gp[:, W.CONTEXT:] - gp[:, W.CONTEXT - 1:-1]
+        c = st[:, W.CONTEXT:, W.CONTACT].detach().clamp(0, 1)
+        terms = {
+            "rot": F.smooth_l1_loss(st[:, sl, W.ROT], gt[:, sl, W.ROT], beta=BETA),
+            "root": F.smooth_l1_loss(st[:, sl, W.ROOT], gt[:, sl, W.ROOT], beta=BETA),
+            "contact": F.l1_loss(st[:, sl, W.CONTACT], gt[:, sl, W.CONTACT]),
+            "pos": (F.smooth_l1_loss(gp[:, sl], win.gp[:, sl], beta=BETA) if pos_scale is None else
+                    F.smooth_l1_loss(gp[:, sl] / pos_scale, win.gp[:, sl] / pos_scale, beta=BETA_Z)),
+            "smooth": F.l1_loss(vel, gvel),
+            "foot": (c[..., None] * vel[:, :, CONTACT_IDX]).abs().mean(),
+        }
+        total = total + pw * sum(weights[k] * v for k, v in terms.items())
+    return total, {k: float(v) for k, v in terms.items()}
+
+
+def lr_at(windows, horizon, peak=1e-3, warmup=16000, floor=0.1):
+    if windows < warmup:
+        return peak * (windows + 1) / warmup
+    p = min(1.0, (windows - warmup) / max(1.0, horizon - warmup))
+    return peak * (floor + (1 - floor) * 0.5 * (1 + math.cos(math.pi * p)))
+
+
+def predict(model, win, mean, std, passes=None):
+    """The network's last pass, de-normalised: [B, T, S]."""
+    with torch.no_grad():
+        out = model(win.x, passes=passes)
+    return out * std + mean
+
+
+class Validation:
+    """Fixed windows from the validation takes for n = 15, 30, 45 (starts every 20 frames, at most 128
+    per length): the mean global joint position error (m) over the gap, the model's and SLERP's, their
+    ratio, and the ratio of the two's L2P (z-scored positions, evaluate.py)."""
+
+    def __init__(self, takes, mean, std, bench_std, lengths=(15, 30, 45), per_length=128):
+        self.sets = []
+        for n in lengths:
+            t = W.CONTEXT + n + 1
+            starts = np.concatenate([np.arange(s, s + l - t + 1, 20) for s, l in zip(takes.take_start, takes.take_len) if l >= t])
+            starts = starts[np.linspace(0, len(starts) - 1, min(per_length, len(starts))).astype(int)]
+            q, h, c = takes.gather(starts, t)
+            self.sets.append((n, W.Window(q, h, c, n, mean, std, takes.offsets, takes.skeleton["parents"])))
+        self.mean, self.std, self.bench_std = mean, std, bench_std
+
+    def __call__(self, model):
+        model.eval()
+        res = {}
+        for n, win in self.sets:
+            st = predict(model, win, self.mean, self.std)
+            _, _, gp = win.positions_of_state(st)
+            sl = slice(W.CONTEXT, W.CONTEXT + n)
+            err = (gp[:, sl] - win.gp[:, sl]).norm(dim=-1).mean().item()
+            _, _, gq = win.positions_of_state(win.placeholder)
+            base = (gq[:, sl] - win.gp[:, sl]).norm(dim=-1).mean().item()
+            l2p = ((gp[:, sl] - win.gp[:, sl]) / self.bench_std).flatten(2).norm(dim=-1).mean().item()
+            l2p_base = ((gq[:, sl] - win.gp[:, sl]) / self.bench_std).flatten(2).norm(dim=-1).mean().item()
+            res[str(n)] = {"model_m": round(err, 4), "slerp_m": round(base, 4), "ratio": round(err / base, 3),
+                           "l2p_ratio": round(l2p / l2p_base, 3)}
+        model.train()
+        return res
+
+
+def atomic_save(obj, path):
+    tmp = path + ".partial-train"
+    torch.save(obj, tmp)
+    os.replace(tmp, path)
+
+
+def export(model, ckpt, path_base, onnx=False):
+    layout = W.state_layout(ckpt["mean"], ckpt["std"], ckpt["skeleton"])
+    training = {"model": ckpt["arch"]["model"], "windows_seen": ckpt["windows"], "steps": ckpt["steps"],
+                "batch": ckpt["arch"]["batch"], "data": "Bandai train split (data README), packed by tools/train/pack.py",
+                "parameters": sum(p.numel() for p in model.parameters())}
+    tmp = path_base + ".safetensors.partial-train"
+    M.save_with_metadata(model, tmp, {"state_layout": layout, "training": training, "license": LICENSE})
+    os.replace(tmp, path_base + ".safetensors")
+    out = [path_base + ".safetensors"]
+    if onnx:
+        passes = model.iterations
+        M.export_onnx(model, path_base + ".onnx", passes=passes)
+        out.append(path_base + ".onnx")
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--model", choices=sorted(MODELS), default="full")
+    ap.add_argument("--d-model", type=int, default=128)
+    ap.add_argument("--layers", type=int, default=4)
+    ap.add_argument("--heads", type=int, default=8)
+    ap.add_argument("--ffn", type=int, default=512)
+    ap.add_argument("--kpe-hidden", type=int, default=512)
+    ap.add_argument("--batch", type=int, default=32)
+    ap.add_argument("--lr", type=float, default=1e-3, help="peak learning rate")
+    ap.add_argument("--warmup", type=int, default=16000, help="warm-up, in windows")
+    ap.add_argument("--windows", type=int, default=300000, help="train until this many windows seen in total (across resumes); also the cosine schedule's end")
+    ap.add_argument("--minutes", type=float, default=0, help="stop (and checkpoint) after this many minutes; 0: no limit")
+    ap.add_argument("--checkpoint", default="build/train/ckpt", help="folder of NAME.pt / NAME.safetensors")
+    ap.add_argument("--name", help="checkpoint name (default: the model)")
+    ap.add_argument("--data", default="build/train/bandai_train.npz")
+    ap.add_argument("--device", default="cpu", choices=["cpu", "cuda"])
+    ap.add_argument("--blas-threads", default=None, help="OpenBLAS threads (default 1; torch itself always uses one thread on CPU)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--save-minutes", type=float, default=10)
+    ap.add_argument("--log-seconds", type=float, default=60)
+    ap.add_argument("--pos-space", choices=["bench", "meters"], default="meters",
+                    help="the FK position term in meters (default), or z-scored per joint and coordinate by L2P's statistics "
+                         "(bench, weight 0.45, threshold 0.1; at 50k windows of the context model no better in L2P's mean and "
+                         "worse in L2Q, NPSS, skating and meters)")
+    ap.add_argument("--onnx", action="store_true", help="also write DIR/NAME.onnx at the end")
+    ap.add_argument("--export-only", action="store_true", help="load the checkpoint, write the weights (+ ONNX), stop")
+    a = ap.parse_args()
+    torch.set_num_threads(1)
+    dev = torch.device(a.device)
+    name = a.name or a.model
+    os.makedirs(a.checkpoint, exist_ok=True)
+    ck_path = os.path.join(a.checkpoint, name + ".pt")
+    base = os.path.join(a.checkpoint, name)
+
+    arch = dict(model=a.model, d_model=a.d_model, layers=a.layers, heads=a.heads, ffn=a.ffn, kpe_hidden=a.kpe_hidden, batch=a.batch,
+                pos_space=a.pos_space)
+    ck = load_checkpoint(ck_path) if os.path.exists(ck_path) else None
+    if ck:
+        if ck["arch"] != arch:
+            print(f"train: resuming {ck_path} with its architecture {ck['arch']} (command line: {arch})", file=sys.stderr)
+        arch = ck["arch"]
+    model = build_model(arch).to(dev)
+    if a.export_only:
+        if not ck:
+            print(f"train: no checkpoint {ck_path}", file=sys.stderr)
+            return 2
+        m = plain_model(arch)
+        m.load_state_dict(ck["model"])
+        print(json.dumps({"written": export(m.eval(), ck, base, onnx=True), "windows_seen": ck["windows"]}))
+        return 0
+
+    z = np.load(a.data, allow_pickle=False)
+    takes = W.Takes(z, dev, parts={"train"})
+    val_takes = W.Takes(z, dev, parts={"val"})
+    mean_np, std_np = z["feature_mean"], z["feature_std"]
+    mean = torch.tensor(mean_np, device=dev)
+    std = torch.tensor(std_np, device=dev)
+    parents = takes.skeleton["parents"]
+    pos_space = arch.get("pos_space", "meters")
+    weights = dict(LOSS_WEIGHTS)
+    pos_scale = None
+    if pos_space == "bench":
+        pos_scale = torch.tensor(z["bench_std"], device=dev)
+        weights["pos"] = POS_WEIGHT_Z
+    opt = torch.optim.Adam(model.parameters(), lr=a.lr, betas=(0.9, 0.999))
+    rng = np.random.default_rng(a.seed)
+    torch.manual_seed(a.seed)
+    windows, steps, log = 0, 0, []
+    sched = dict(peak=a.lr, warmup=a.warmup, horizon=a.windows)
+    if ck:
+        model.load_state_dict(ck["model"])
+        opt.load_state_dict(ck["optimizer"])
+        rng.bit_generator.state = ck["rng_numpy"]
+        torch.set_rng_state(ck["rng_torch"])
+        if dev.type == "cuda" and ck.get("rng_cuda") is not None:
+            torch.cuda.set_rng_state(ck["rng_cuda"])
+        windows, steps, log = ck["windows"], ck["steps"], ck["log"]
+        sched = dict(ck["schedule"], horizon=a.windows)
+    validation = Validation(val_takes, mean, std, torch.tensor(z["bench_std"], device=dev))
+    nparams = sum(p.numel() for p in model.parameters())
+    print(json.dumps({"model": arch, "parameters": nparams, "train_takes": len(takes.names), "train_frames": takes.frames,
+                      "val_takes": len(val_takes.names), "windows_seen": windows, "target_windows": a.windows,
+                      "device": str(dev), "openblas_threads": os.environ["OPENBLAS_NUM_THREADS"]}), flush=True)
+
+    def checkpoint():
+        ck_new = dict(arch=arch, model=model.state_dict(), optimizer=opt.state_dict(), schedule=sched,
+                      rng_numpy=rng.bit_generator.state, rng_torch=torch.get_rng_state(),
+                      rng_cuda=torch.cuda.get_rng_state() if dev.type == "cuda" else None,
+                      windows=windows, steps=steps, log=log, mean=mean_np, std=std_np, skeleton=takes.skeleton)
+        atomic_save(ck_new, ck_path)
+        export(cpu_copy(), ck_new, base)
+        return ck_new
+
+    def cpu_copy():
+        m = plain_model(arch)
+        m.load_state_dict({k: v.detach().cpu() for k, v in model.state_dict().items()})
+        return m.eval()
+
+    t_start = time.time()
+    t_log, t_save = t_start, t_start
+    acc, acc_n, w_log = {}, 0, windows
+    model.train()
+    stop_reason = "windows"
+    while windows < a.windows:
+        if a.minutes and time.time() - t_start > a.minutes * 60:
+            stop_reason = "minutes"
+            break
+        n = int(rng.integers(W.MIN_TRANSITION, W.MAX_TRANSITION + 1))
+        t = W.CONTEXT + n + 1
+        starts = takes.sample_starts(t, a.batch, rng)
+        q, h, c = takes.gather(starts, t)
+        win = W.Window(q, h, c, n, mean, std, takes.offsets, parents)
+        for g in opt.param_groups:
+            g["lr"] = lr_at(windows, sched["horizon"], sched["peak"], sched["warmup"])
+        outs = model(win.x, all_passes=True)
+        loss, terms = window_losses(win, outs, mean, std, weights, pos_scale)
+        with torch.no_grad():  # the placeholder's position term on the same batch: progress independent of n
+            terms["pos_vs_slerp"] = terms["pos"] / max(window_losses(win, [win.x[..., :-1]], mean, std, weights, pos_scale)[1]["pos"], 1e-9)
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
+        opt.step()
+        windows += a.batch
+        steps += 1
+        terms["loss"] = float(loss)
+        for k, v in terms.items():
+            acc[k] = acc.get(k, 0.0) + v
+        acc_n += 1
+        now = time.time()
+        if now - t_log >= a.log_seconds or windows >= a.windows:
+            entry = {"windows": windows, "steps": steps, "lr": round(opt.param_groups[0]["lr"], 7),
+                     "windows_per_s": round((windows - w_log) / (now - t_log), 1),
+                     **{k: round(v / acc_n, 5) for k, v in acc.items()}}
+            log.append(entry)
+            print(json.dumps(entry), flush=True)
+            acc, acc_n, t_log, w_log = {}, 0, now, windows
+        if now - t_save >= a.save_minutes * 60:
+            log.append({"windows": windows, "validation": validation(model)})
+            print(json.dumps(log[-1]), flush=True)
+            checkpoint()
+            t_save = time.time()
+    log.append({"windows": windows, "validation": validation(model)})
+    print(json.dumps(log[-1]), flush=True)
+    ck_new = checkpoint()
+    if a.onnx:
+        export(cpu_copy(), ck_new, base, onnx=True)
+    print(json.dumps({"stopped": stop_reason, "windows_seen": windows, "steps": steps, "checkpoint": ck_path,
+                      "weights": base + ".safetensors", "seconds": round(time.time() - t_start, 1)}), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

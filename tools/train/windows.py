@@ -1,0 +1,264 @@
+#!/usr/bin/python3
+"""Training and evaluation windows for the transition network: the packed takes, the canonical frame,
+the frame features, the interpolated placeholder, and the state layout written into the weights'
+metadata (so that the C++ side builds exactly the same inputs).
+
+A window is T = CONTEXT + n + 1 consecutive frames of one take: CONTEXT = 10 known context frames,
+n frames to generate (5 <= n <= 70) and one known target frame. Per frame the state is
+
+  [0, 126)    the 6D local rotation of each of the 21 joints (bandai.JOINTS order, 6 values each:
+              the rotation matrix's first two columns [R00, R10, R20, R01, R11, R21]); the Hips'
+              rotation is its world rotation expressed in the canonical frame
+  [126, 129)  the Hips position in the canonical frame, meters (x, y, z; y is the height)
+  [129, 133)  contacts Foot_L, Toes_L, Foot_R, Toes_R (0/1 from the data; the network predicts reals)
+
+and the network's input is the normalised state (state - mean) / std followed by the generate flag
+(1 for the n frames to generate, 0 for context and target). Canonical frame: the Hips' ground
+projection at the last context frame (index CONTEXT - 1) is the origin, and the Hips' local +Z axis
+projected on the floor there is +z (a rotation about +y only). The frames to generate start as the
+placeholder: per joint the shorter-arc SLERP of the local quaternions of frames CONTEXT - 1 and T - 1
+with weight k / (n + 1) for the k-th generated frame (k = 1..n), the Hips position linear with the
+same weight, the contacts linear too.
+"""
+import math
+
+import numpy as np
+import torch
+
+import bandai as B
+
+CONTEXT = 10
+MIN_TRANSITION = 5
+MAX_TRANSITION = 70
+MAX_TOKENS = CONTEXT + MAX_TRANSITION + 1  # 81
+NJ = len(B.JOINTS)
+ROT = slice(0, NJ * 6)
+ROOT = slice(NJ * 6, NJ * 6 + 3)
+CONTACT = slice(NJ * 6 + 3, NJ * 6 + 7)
+STATE = NJ * 6 + 7  # 133
+ROT_SCALE = 32767.0 / math.pi  # packed rotations: int16 of the scaled angle axis times this
+STD_FLOOR = 1e-2  # a feature's std is at least this (a few 6D entries hardly vary)
+
+
+# ----------------------------------------------------------------------------------------------
+# packed takes
+
+def encode_rotations(quats):
+    return np.round(B.quat_log(quats) * ROT_SCALE).clip(-32767, 32767).astype(np.int16)
+
+
+def decode_rotations(packed):
+    return B.quat_exp(packed.astype(np.float64) / ROT_SCALE)
+
+
+class Takes:
+    """The takes of one packed file (a path, or the dict of arrays pack.py writes) on a device: quats
+    [N, 21, 4], hips [N, 3], contacts [N, 4] as float32 tensors, take_start/take_len numpy arrays,
+    names, parts and the skeleton. `parts`: keep only takes whose part is in it (train, val, repeat,
+    unseen)."""
+
+    def __init__(self, source, device="cpu", parts=None):
+        z = np.load(source, allow_pickle=False) if isinstance(source, str) else source
+        names = [str(s) for s in z["take_name"]]
+        allparts = [str(p) for p in z["take_part"]]
+        start, length = np.asarray(z["take_start"], np.int64), np.asarray(z["take_len"], np.int64)
+        keep = np.array([parts is None or p in parts for p in allparts], bool)
+        idx = np.concatenate([np.arange(s, s + l) for s, l, k in zip(start, length, keep) if k] or [np.zeros(0, np.int64)])
+        self.names = [n for n, k in zip(names, keep) if k]
+        self.part = [p for p, k in zip(allparts, keep) if k]
+        self.take_len = length[keep]
+        self.take_start = np.concatenate([[0], np.cumsum(self.take_len)[:-1]]).astype(np.int64)
+        self.device = torch.device(device)
+        self.quats = torch.tensor(decode_rotations(z["rot"][idx]), dtype=torch.float32, device=self.device)
+        self.hips = torch.tensor(z["hips"][idx], dtype=torch.float32, device=self.device)
+        bits = z["contacts"][idx]
+        self.contacts = torch.tensor(np.stack([(bits >> i) & 1 for i in range(4)], -1), dtype=torch.float32, device=self.device)
+        self.skeleton = dict(names=[str(s) for s in z["joint_names"]], parents=[int(p) for p in z["parents"]],
+                             offsets=np.asarray(z["offsets"], np.float64))
+        assert self.skeleton["names"] == B.JOINTS
+        self.offsets = torch.tensor(self.skeleton["offsets"], dtype=torch.float32, device=self.device)
+        self.frames = int(self.take_len.sum())
+        self.arrays = z
+        self._cum = {}
+
+    def starts_for(self, t):
+        """Every valid window start (global frame index) for windows of t frames."""
+        return np.concatenate([np.arange(s, s + l - t + 1) for s, l in zip(self.take_start, self.take_len) if l >= t] or
+                              [np.zeros(0, np.int64)])
+
+    def sample_starts(self, t, count, rng):
+        """`count` window starts drawn uniformly over every valid (take, start) pair for t frames."""
+        if t not in self._cum:
+            n = np.maximum(self.take_len - t + 1, 0)
+            self._cum[t] = (np.cumsum(n), n)
+        cum, n = self._cum[t]
+        r = rng.integers(0, cum[-1], size=count)
+        take = np.searchsorted(cum, r, side="right")
+        return self.take_start[take] + (r - (cum[take] - n[take]))
+
+    def gather(self, starts, t):
+        idx = torch.as_tensor(np.asarray(starts)[:, None] + np.arange(t)[None], device=self.device)
+        return self.quats[idx], self.hips[idx], self.contacts[idx]
+
+
+# ----------------------------------------------------------------------------------------------
+# windows
+
+def canonical(quats, hips, frame=CONTEXT - 1):
+    """World windows -> canonical ones (quats [B, T, J, 4] with the Hips' rotation re-expressed, hips
+    [B, T, 3]); also the inverse yaw and the ground origin to undo it."""
+    h, hq, inv, origin = B.tcanonical(hips, quats[:, :, 0], frame)
+    q = torch.cat([hq[:, :, None], quats[:, :, 1:]], dim=2)
+    return q, h, inv, origin
+
+
+def to_world(quats, hips, inv, origin):
+    """The inverse of canonical()."""
+    yaw = B.tquat_conj(inv)[:, None]
+    hq = B.tquat_mul(yaw.expand_as(quats[:, :, 0]), quats[:, :, 0])
+    h = B.tquat_rotate(yaw.expand(hips.shape[:-1] + (4,)), hips) + origin[:, None]
+    return torch.cat([hq[:, :, None], quats[:, :, 1:]], dim=2), h
+
+
+def mean_centred(quats, hips, frame=CONTEXT - 1):
+    """Qin et al. 2022 / Harvey et al. 2020 benchmark frame: the window's mean Hips ground position to the
+    origin, then a rotation about +y so that frame `frame` faces +z."""
+    origin = hips.mean(dim=1)
+    origin[:, 1] = 0
+    yaw = B.tyaw_quat(B.tfacing(quats[:, frame, 0]))
+    inv = B.tquat_conj(yaw)[:, None]
+    h = B.tquat_rotate(inv.expand(hips.shape[:-1] + (4,)), hips - origin[:, None])
+    hq = B.tquat_mul(inv.expand_as(quats[:, :, 0]), quats[:, :, 0])
+    return torch.cat([hq[:, :, None], quats[:, :, 1:]], dim=2), h
+
+
+def benchmark_stats(takes, t=50, step=20):
+    """Per (joint, coordinate) mean and std of the global positions in mean_centred() windows of t frames
+    every `step` frames (Qin et al. 2022's "bench_stats": window 50, offset 20, on the training set)."""
+    starts = np.concatenate([np.arange(s, s + l - t + 1, step) for s, l in zip(takes.take_start, takes.take_len) if l >= t])
+    acc, acc2, count = torch.zeros(NJ, 3, dtype=torch.float64), torch.zeros(NJ, 3, dtype=torch.float64), 0
+    for i in range(0, len(starts), 256):
+        q, h, _ = takes.gather(starts[i:i + 256], t)
+        q, h = mean_centred(q, h)
+        _, p = B.tfk_quat(q, h, takes.skeleton["parents"], takes.offsets)
+        p = p.reshape(-1, NJ, 3).double().cpu()
+        acc += p.sum(0)
+        acc2 += (p * p).sum(0)
+        count += p.shape[0]
+    mean = acc / count
+    std = torch.sqrt(torch.clamp(acc2 / count - mean * mean, min=1e-12))
+    return mean.float().numpy(), std.float().numpy(), len(starts)
+
+
+def state_of(quats, hips, contacts):
+    """[B, T, J, 4], [B, T, 3], [B, T, 4] -> [B, T, STATE]."""
+    b, t = hips.shape[:2]
+    return torch.cat([B.tquat_to_6d(quats).reshape(b, t, NJ * 6), hips, contacts], dim=-1)
+
+
+def interpolate(quats, hips, contacts, n):
+    """The placeholder: frames CONTEXT..CONTEXT+n-1 from frames CONTEXT-1 and CONTEXT+n (SLERP, linear,
+    linear). Returns full windows with the gap filled."""
+    a, b = CONTEXT - 1, CONTEXT + n
+    w = torch.arange(1, n + 1, dtype=hips.dtype, device=hips.device) / (n + 1)  # [n]
+    qa, qb = quats[:, a:a + 1], quats[:, b:b + 1]  # [B, 1, J, 4]
+    qi = B.tquat_slerp(qa.expand(-1, n, -1, -1), qb.expand(-1, n, -1, -1), w[None, :, None, None])
+    hi = hips[:, a:a + 1] + (hips[:, b:b + 1] - hips[:, a:a + 1]) * w[None, :, None]
+    ci = contacts[:, a:a + 1] + (contacts[:, b:b + 1] - contacts[:, a:a + 1]) * w[None, :, None]
+    q = torch.cat([quats[:, :CONTEXT], qi, quats[:, b:]], dim=1)
+    h = torch.cat([hips[:, :CONTEXT], hi, hips[:, b:]], dim=1)
+    c = torch.cat([contacts[:, :CONTEXT], ci, contacts[:, b:]], dim=1)
+    return q, h, c
+
+
+def generate_flags(b, t, device):
+    g = torch.zeros(b, t, dtype=torch.bool, device=device)
+    g[:, CONTEXT:t - 1] = True
+    return g
+
+
+class Window:
+    """One batch of windows (all with n frames to generate), canonical, with its ground truth, its
+    placeholder and the network's input."""
+
+    def __init__(self, quats, hips, contacts, n, mean, std, offsets, parents):
+        self.n = n
+        b, t = hips.shape[:2]
+        assert t == CONTEXT + n + 1
+        self.q, self.h, self.inv, self.origin = canonical(quats, hips)
+        self.c = contacts
+        self.state = state_of(self.q, self.h, self.c)
+        self.pq, self.ph, self.pc = interpolate(self.q, self.h, self.c, n)
+        self.placeholder = state_of(self.pq, self.ph, self.pc)
+        self.generate = generate_flags(b, t, hips.device)
+        self.x = torch.cat([(self.placeholder - mean) / std, self.generate[..., None].to(hips.dtype)], dim=-1)
+        self.offsets, self.parents = offsets, parents
+        with torch.no_grad():
+            self.gq, self.gp = B.tfk_quat(self.q, self.h, parents, offsets)  # canonical global
+
+    def positions_of_state(self, state):
+        """state [B, T, STATE] -> (local rotation matrices, global matrices, global positions)."""
+        b, t = state.shape[:2]
+        rot = B.t6d_to_matrix(state[..., ROT].reshape(b, t, NJ, 6))
+        gr, gp = B.tfk_matrix(rot, state[..., ROOT], self.parents, self.offsets)
+        return rot, gr, gp
+
+
+def normalisation(takes, windows_per_take_step=20, t=MAX_TOKENS, seed=0):
+    """Feature mean and std over canonical windows of t frames starting every `windows_per_take_step`
+    frames of every take (contacts: mean 0, std 1, as Qin et al. 2022)."""
+    starts = np.concatenate([np.arange(s, s + l - t + 1, windows_per_take_step) for s, l in zip(takes.take_start, takes.take_len) if l >= t])
+    acc, acc2, count = torch.zeros(STATE, dtype=torch.float64), torch.zeros(STATE, dtype=torch.float64), 0
+    for i in range(0, len(starts), 256):
+        q, h, c = takes.gather(starts[i:i + 256], t)
+        q, h, _, _ = canonical(q, h)
+        s = state_of(q, h, c).reshape(-1, STATE).double().cpu()
+        acc += s.sum(0)
+        acc2 += (s * s).sum(0)
+        count += s.shape[0]
+    mean = acc / count
+    std = torch.sqrt(torch.clamp(acc2 / count - mean * mean, min=0))
+    mean[CONTACT], std[CONTACT] = 0.0, 1.0
+    std = torch.clamp(std, min=STD_FLOOR)
+    return mean.float().numpy(), std.float().numpy(), len(starts)
+
+
+def state_layout(mean, std, skeleton):
+    """The JSON "state_layout" metadata: everything needed to build the network's input and read its
+    output without this code."""
+    return {
+        "version": 1,
+        "fps": B.FPS,
+        "context_frames": CONTEXT,
+        "transition_frames": [MIN_TRANSITION, MAX_TRANSITION],
+        "target_frames": 1,
+        "window": "T = context_frames + n + 1 frames: context (known), n to generate, one target (known)",
+        "joints": list(skeleton["names"]),
+        "parents": list(skeleton["parents"]),
+        "offsets_m": [[round(float(v), 6) for v in o] for o in skeleton["offsets"]],
+        "skeleton_note": "Bandai joints from Hips on (joint_Root dropped: it never rotates); the Hips' "
+                         "translation channel (plus joint_Root's, which is zero except in four short ds1 takes) in "
+                         "meters is the root position; file centimeters * 0.01; BVH rotations ZXY (R = Rz Rx Ry)",
+        "features": [
+            {"name": "rotation_6d", "offset": ROT.start, "width": ROT.stop - ROT.start, "per_joint": 6,
+             "layout": "each joint's local rotation matrix, first two columns: R00 R10 R20 R01 R11 R21; "
+                       "the Hips (root) rotation is its world rotation in the canonical frame; decode by Gram-Schmidt"},
+            {"name": "root_position", "offset": ROOT.start, "width": 3, "unit": "m",
+             "layout": "Hips x y z in the canonical frame (y up, the height above the floor)"},
+            {"name": "contacts", "offset": CONTACT.start, "width": 4, "joints": list(B.CONTACT_JOINTS),
+             "rule": {"max_height_m": list(B.CONTACT_MAX_HEIGHT), "max_speed_m_s": B.CONTACT_MAX_SPEED,
+                      "velocity": "backward difference, forward at frame 0, world frame"}},
+        ],
+        "state_width": STATE,
+        "generate_flag_column": STATE,
+        "canonical_frame": {"frame": CONTEXT - 1, "origin": "Hips ground projection (y = 0)",
+                            "facing": "the Hips' local +Z axis projected on the floor becomes +z (rotation about +y only); "
+                                      "if that projection is shorter than 1e-3, +z"},
+        "placeholder": {"rotations": "per joint shorter-arc SLERP of the local quaternions of frames context_frames-1 "
+                                     "and T-1, weight k/(n+1) for the k-th generated frame (k = 1..n)",
+                        "root_position": "linear, same weights", "contacts": "linear, same weights"},
+        "normalisation": "network input = (state - mean) / std for the state_width columns, then the generate flag "
+                         "(1 = generate); the network's output is in the same normalised units",
+        "mean": [float(v) for v in mean],
+        "std": [float(v) for v in std],
+    }
