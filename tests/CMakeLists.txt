@@ -56,7 +56,7 @@ s2m_add_test_suite(test_blend SOURCES blend/test_inertialization.cpp)
 
 s2m_add_test_suite(test_metrics SOURCES metrics/test_quality.cpp)
 
-s2m_add_test_suite(test_pipeline SOURCES pipeline/test_pipeline.cpp)
+s2m_add_test_suite(test_pipeline SOURCES pipeline/test_pipeline.cpp pipeline/test_transition_queue.cpp)
 
 s2m_add_test_suite(test_nn SOURCES nn/test_kernels.cpp nn/test_safetensors.cpp nn/test_pmt.cpp)
 

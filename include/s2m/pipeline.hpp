@@ -65,10 +65,11 @@ using progress_callback = std::function<void(std::size_t done, std::size_t total
 template <motion_sink Sink>
 generation_result generate_motion(const motion_database& db, const story_plan& plan, const pipeline_options& o,
                                   Sink& sink, const progress_callback& progress = {}, std::size_t progress_every = 30,
-                                  const arrival_options& ao = {}) {
+                                  const arrival_options& ao = {}, const transition_blender& blender = {}) {
     using clock = std::chrono::steady_clock;
     generation_result r;
     motion_stream stream(db, plan, o);
+    if (blender) stream.set_blender(blender);
     quality_accumulator quality(quality_joints::for_skeleton(db.skel), stream.frame_time());
     // Arrival windows, in timeline order (arrivals only grow, so one cursor walks them).
     struct window { std::size_t first, last; vec2d target; };

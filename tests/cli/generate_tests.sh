@@ -10,10 +10,11 @@ rm -rf "$work" && mkdir -p "$work"
 here=$(cd "$(dirname "$0")" && pwd)
 . "$here/lib.sh"
 
-# check_report REPORT BVH: the report's invariants, against the BVH's frame count.
+# check_report REPORT BVH [any]: the report's invariants, against the BVH's frame count; the quality
+# bounds too unless "any" (slerp transitions slide the feet: that baseline is measured, not bounded).
 check_report() {
   "$s2m" info "$2" >"$work/info.json" || fail "$2 does not read back"
-  python3 - "$1" "$work/info.json" <<'PY' || fail "report check of $1"
+  python3 - "$1" "$work/info.json" "${3:-}" <<'PY' || fail "report check of $1"
 import json, sys
 r = json.load(open(sys.argv[1])); info = json.load(open(sys.argv[2]))
 n = r["frame_count"]
@@ -31,7 +32,7 @@ assert all(0 <= s["action"] < len(acts) for s in seg)
 assert len(r["planned_trajectory"]) == n
 assert set(r["timing_ms"]) >= {"schedule", "path", "retrieval", "blend", "total"}
 q = r["quality"]
-assert q["trajectory_error"] < 0.5 and q["physics_error"] <= 0.03 and q["foot_skating"] < 0.05 and q["joint_jump"] < 0.35, q
+assert sys.argv[3] == "any" or q["trajectory_error"] < 0.5 and q["physics_error"] <= 0.03 and q["foot_skating"] < 0.05 and q["joint_jump"] < 0.35, q
 PY
 }
 
@@ -74,6 +75,22 @@ PY
   "$s2m" generate --quiet --seed 5 --out "$work/s5.bvh" || fail "--seed 5"
   [ -s "$work/s5.glb" ] && [ -s "$work/s5.report.json" ] || fail "--out s5.bvh did not name the GLB and report"
   ! cmp -s "$work/out.bvh" "$work/s5.bvh" || fail "seed 5 gave the same motion as seed 0"
+  # --blend slerp: the cuts become transition segments; every other frame is the cut motion's.
+  "$s2m" generate --quiet --blend slerp --out "$work/slerp.bvh" --no-gltf || fail "--blend slerp"
+  check_report "$work/slerp.report.json" "$work/slerp.bvh" any
+  "$s2m" generate --quiet --blend none --out "$work/none.bvh" --no-gltf --no-report || fail "--blend none"
+  python3 - "$work/slerp.report.json" "$work/slerp.bvh" "$work/none.bvh" <<'PY' || fail "slerp transitions"
+import json, sys
+r = json.load(open(sys.argv[1]))
+gen = [s for s in r["segments"] if s["source"] == "transition"]
+assert gen and all(s["transition"] == "slerp" for s in gen), "no slerp transition segments"
+inside = set(f for s in gen for f in range(s["start_frame"], s["end_frame"]))
+a = open(sys.argv[2]).read().split("MOTION")[1].strip().split("\n")[2:]
+b = open(sys.argv[3]).read().split("MOTION")[1].strip().split("\n")[2:]
+assert len(a) == len(b) == r["frame_count"]
+same = sum(1 for f in range(len(a)) if f not in inside and a[f] == b[f])
+assert same == len(a) - len(inside), (same, len(a), len(inside))
+PY
   # --blend none cuts; a ready schedule; a story on standard input.
   "$s2m" generate --quiet --blend none --out "$work/cut.bvh" --no-gltf || fail "--blend none"
   grep -q '"blend":"none"' "$work/cut.report.json" || fail "the report does not say blend none"

@@ -152,7 +152,7 @@ TEST_CASE("pipeline: the streamed report is complete JSON") {
     CHECK(warned);
 }
 
-TEST_CASE("pipeline: an empty schedule makes no frames, the pmt blender is refused until trained") {
+TEST_CASE("pipeline: an empty schedule makes no frames, pmt without a blender is an error") {
     auto& fx = shared();
     const story_pipeline pipe(fx.db, fx.lex, fx.rules, fx.match);
     const auto plan = pipe.plan_schedule(action_schedule{}, default_scene());
@@ -163,5 +163,8 @@ TEST_CASE("pipeline: an empty schedule makes no frames, the pmt blender is refus
     CHECK(sink.segments.empty());
     pipeline_options pmt;
     pmt.blend = blend_method::pmt;
-    CHECK_THROWS_AS(motion_stream(fx.db, plan, pmt), s2m::error);
+    const auto walk = pipe.plan_schedule(parse_schedule(R"({"actions": [{"text": "walk", "location": "lake"}, {"text": "bow"}]})"),
+                                         default_scene(), pmt);
+    motion_stream s(fx.db, walk, pmt);
+    CHECK_THROWS_AS(([&] { while (!s.done()) s.next(); })(), s2m::error);
 }

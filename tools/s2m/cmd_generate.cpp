@@ -201,9 +201,10 @@ public:
         }
         if (o.blend == "none") popt_.blend = blend_method::none;
         else if (o.blend == "inertial") popt_.blend = blend_method::inertial;
+        else if (o.blend == "slerp") popt_.blend = blend_method::slerp;
         else if (o.blend == "pmt")
             throw s2m::error("--blend", "pmt: the transition network is not trained yet in this version; use inertial or none");
-        else throw s2m::error("--blend", "expected pmt, inertial or none, found '" + o.blend + "'");
+        else throw s2m::error("--blend", "expected pmt, inertial, slerp or none, found '" + o.blend + "'");
         if (!parse_number(o.radius, popt_.radius) || !(popt_.radius >= 0 && popt_.radius < 100))
             throw s2m::error("--radius", "expected meters from 0 to 100, found '" + o.radius + "'");
     }
@@ -365,7 +366,7 @@ registered add_generate(CLI::App& app) {
     cmd->add_option("--llm", o->llm, "base URL of an OpenAI-compatible API for the scheduler (key from S2M_LLM_API_KEY)");
     cmd->add_option("--model", o->model, "the model name to ask for (with --llm)");
     cmd->add_option("--llm-timeout", o->llm_timeout, "seconds to wait for the LLM, per request")->default_val("60");
-    cmd->add_option("--blend", o->blend, "transitions: inertial (default), none (cuts) or pmt (the transition network)")
+    cmd->add_option("--blend", o->blend, "transitions: inertial (default), none (cuts), slerp (cuts replaced by slerp, the in-betweening baseline) or pmt (the transition network)")
         ->default_val("inertial");
     cmd->add_option("--radius", o->radius, "the character's radius for path finding, m")->default_val("0.3");
     cmd->add_flag("--quiet", o->quiet, "no progress bar");

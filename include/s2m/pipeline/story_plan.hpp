@@ -35,11 +35,17 @@ namespace s2m {
 enum class blend_method {
     none,       ///< cut straight to the new clip
     inertial,   ///< inertialisation (blend/inertialization.hpp), inside the matcher
-    pmt         ///< the Progressive Mask Transformer (needs trained weights)
+    pmt,        ///< the Progressive Mask Transformer (needs trained weights and a blender)
+    slerp       ///< cuts replaced by slerped rotations and a linear root (the in-betweening baseline)
 };
 
 inline std::string_view to_string(blend_method b) noexcept {
-    return b == blend_method::none ? "none" : b == blend_method::inertial ? "inertial" : "pmt";
+    switch (b) {
+    case blend_method::none: return "none";
+    case blend_method::inertial: return "inertial";
+    case blend_method::pmt: return "pmt";
+    default: return "slerp";
+    }
 }
 
 struct pipeline_options {
