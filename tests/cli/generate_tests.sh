@@ -88,7 +88,11 @@ inside = set(f for s in gen for f in range(s["start_frame"], s["end_frame"]))
 a = open(sys.argv[2]).read().split("MOTION")[1].strip().split("\n")[2:]
 b = open(sys.argv[3]).read().split("MOTION")[1].strip().split("\n")[2:]
 assert len(a) == len(b) == r["frame_count"]
-same = sum(1 for f in range(len(a)) if f not in inside and a[f] == b[f])
+# The Hips' position channels (values 6..8: joint_Root has 6 channels) outside the transitions are
+# the cut motion's; rotations are compared in the doctest (Euler angles written near the previous
+# frame's may differ in form after a transition while the pose is the same).
+hips = lambda line: line.split()[6:9]
+same = sum(1 for f in range(len(a)) if f not in inside and hips(a[f]) == hips(b[f]))
 assert same == len(a) - len(inside), (same, len(a), len(inside))
 PY
   # --blend none cuts; a ready schedule; a story on standard input.
