@@ -7,6 +7,7 @@
 set(S2M_WASM_SOURCES
   bindings.cpp            # version(), bvhInfo(text)
   schedule_bindings.cpp   # loadLexicon, defaultVocabulary, ruleSchedule, LlmConversation (llm_fetch.mjs drives it)
+  pipeline_bindings.cpp   # loadDatabase, generate, generateSchedule, skeleton, frames, hipPositions, bvh, glb
 )
 
 add_executable(s2m_wasm ${S2M_WASM_SOURCES})
@@ -31,6 +32,10 @@ if(S2M_BUILD_TESTS)
            COMMAND ${CMAKE_CROSSCOMPILING_EMULATOR} ${CMAKE_CURRENT_SOURCE_DIR}/test_module.mjs
                    $<TARGET_FILE:s2m_wasm> ${PROJECT_SOURCE_DIR}/tests/fixtures)
   set_tests_properties(wasm_module_node PROPERTIES TIMEOUT 60)
+  add_test(NAME wasm_pipeline_node
+           COMMAND ${CMAKE_CROSSCOMPILING_EMULATOR} ${CMAKE_CURRENT_SOURCE_DIR}/test_pipeline_module.mjs
+                   $<TARGET_FILE:s2m_wasm> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(wasm_pipeline_node PROPERTIES TIMEOUT 120)
 
   # llm_fetch.mjs (fetch() as the LLM scheduler's transport) against tests/cli/fake_llm.py on
   # 127.0.0.1. It needs node's fetch(), which the emulator's --no-experimental-fetch turns off: plain node.

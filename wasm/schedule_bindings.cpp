@@ -17,6 +17,7 @@
 // The conversation is s2m::schedule::llm_conversation, the one the native llm_scheduler runs: the same
 // prompt, validation, retry message and warnings. The API key never reaches this code.
 #include "js_util.hpp"
+#include "schedulers.hpp"
 
 #include <s2m/db/bandai_labels.hpp>
 #include <s2m/io/scene.hpp>
@@ -36,25 +37,7 @@ namespace {
 
 using emscripten::val;
 
-/// What the scheduler bindings share: the vocabulary, and the lexicon and rule-based scheduler once loaded.
-struct schedulers {
-    std::vector<std::string> vocabulary;
-    std::unique_ptr<s2m::lexicon> lex;
-    std::unique_ptr<s2m::schedule::rule_scheduler> rules;
-
-    schedulers() {
-        for (const auto& [content, meaning] : s2m::bandai::content_meanings) vocabulary.emplace_back(meaning);
-    }
-    const s2m::schedule::rule_scheduler& need_rules() const {
-        if (!rules) throw s2m::error("ruleSchedule", "no lexicon: call loadLexicon(bytes of data/lexicon.s2mlex) first");
-        return *rules;
-    }
-};
-
-schedulers& shared() {
-    static schedulers s;
-    return s;
-}
+using s2m::wasm::shared;
 
 /// The scene of a JS argument: a scene file's JSON text, or null / undefined for the built-in scene.
 s2m::scene scene_of(const val& scene_json) {
