@@ -3,10 +3,13 @@
 // It is copied from the WebAssembly build, build-wasm/wasm/ (or $S2M_WASM_BUILD_DIR/wasm/). When the
 // module is not there, or S2M_WASM_REBUILD=1, it is built first with
 // `scripts/stages/50-wasm.sh --module-only` (configure + build of that one target, no tests).
+// The data the page loads (data/lexicon.s2mlex, data/default.s2mdb, data/default_scene.json) and the
+// LLM scheduler's fetch() driver (wasm/llm_fetch.mjs) are copied there too, so that Vite emits them
+// as static assets (never committed copies).
 // Run by `npm run build` and `npm run dev` (their pre-scripts).
 import { spawnSync } from 'node:child_process';
 import { copyFileSync, existsSync, mkdirSync } from 'node:fs';
-import { dirname, join, relative, resolve } from 'node:path';
+import { basename, dirname, join, relative, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const demo = resolve(dirname(fileURLToPath(import.meta.url)), '..');
@@ -38,3 +41,14 @@ if (missing().length > 0 || process.env.S2M_WASM_REBUILD === '1') {
 mkdirSync(to, { recursive: true });
 for (const f of files) copyFileSync(join(from, f), join(to, f));
 console.log(`prepare-wasm: ${files.join(' + ')} -> ${relative(root, to)}/`);
+
+const extras = ['data/lexicon.s2mlex', 'data/default.s2mdb', 'data/default_scene.json', 'wasm/llm_fetch.mjs'];
+for (const rel of extras) {
+  const src = join(root, rel);
+  if (!existsSync(src)) {
+    console.error(`prepare-wasm: ${rel} is missing`);
+    process.exit(1);
+  }
+  copyFileSync(src, join(to, basename(rel)));
+}
+console.log(`prepare-wasm: ${extras.join(' + ')} -> ${relative(root, to)}/`);
