@@ -18,6 +18,9 @@ await runBrowserTest('generate', async ({ page }) => {
     timeout: 60_000,
   });
 
+  const timing = await page.evaluate(() => window.s2m.timing);
+  assert.ok(timing.firstMotionAt > 0, 'the page did not show a motion by itself');
+
   const r = await page.evaluate(async (text) => {
     const t0 = performance.now();
     const res = await window.s2m.generate(text, null);
@@ -93,6 +96,11 @@ await runBrowserTest('generate', async ({ page }) => {
       wall_ms: Math.round(r.wall),
       mean_hips_to_plan_m: Number(r.meanPlanned.toFixed(4)),
       glb_bytes: glb.length,
+      fetched_at_ms: Math.round(timing.fetchedAt),
+      load_lexicon_ms: Math.round(timing.lexiconMs),
+      load_database_ms: Math.round(timing.databaseMs),
+      ready_at_ms: Math.round(timing.readyAt),
+      first_motion_at_ms: Math.round(timing.firstMotionAt),
     }),
   );
 });

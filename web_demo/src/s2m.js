@@ -21,6 +21,10 @@
 //                                 {animations: [{name, duration, tracks, times}]} (times: the
 //                                 frame count of the first track, the time accessor's count)
 //   window.s2m.module()           the embind module itself (Module.hipPositions etc.)
+//   window.s2m.timing             {fetchedAt, lexiconMs, databaseMs, readyAt, firstMotionAt}: *At are
+//                                 performance.now() (ms since the page's navigation began) when the
+//                                 module and data had arrived, ready resolved, the first motion was
+//                                 shown; *Ms how long loadLexicon and loadDatabase took
 import createS2M from './generated/s2m_wasm.mjs';
 import wasmUrl from './generated/s2m_wasm.wasm?url';
 import lexiconUrl from './generated/lexicon.s2mlex?url';
@@ -59,11 +63,17 @@ export function installApi(target = globalThis) {
     fetchBytes(lexiconUrl, 'data/lexicon.s2mlex'),
     fetchBytes(databaseUrl, 'data/default.s2mdb'),
   ]).then(([m, lexicon, database]) => {
+    const t0 = performance.now();
+    api.timing.fetchedAt = t0;
     const lex = m.loadLexicon(lexicon);
     if (!lex.ok) throw new Error(`s2m: loadLexicon: ${lex.error}`);
+    const t1 = performance.now();
     const db = m.loadDatabase(database);
     if (!db.ok) throw new Error(`s2m: loadDatabase: ${db.error}`);
+    api.timing.lexiconMs = t1 - t0;
+    api.timing.databaseMs = performance.now() - t1;
     module = m;
+    api.timing.readyAt = performance.now();
   });
 
   async function generate(storyText, sceneJsonOrNull = null, options = {}) {
@@ -109,11 +119,13 @@ export function installApi(target = globalThis) {
       wallMs: performance.now() - t0,
     };
     view?.show(last);
+    if (view && api.timing.firstMotionAt === null) api.timing.firstMotionAt = performance.now();
     return result;
   }
 
   const api = {
     ready,
+    timing: { fetchedAt: null, lexiconMs: null, databaseMs: null, readyAt: null, firstMotionAt: null },
     version: () => need().version(),
     bvhInfo: (text) => need().bvhInfo(String(text)),
     generate,

@@ -182,7 +182,9 @@ export class Viewer {
       const p = sk.parents[j];
       const ball = new THREE.Mesh(new THREE.SphereGeometry(0.03, 12, 8), joint);
       this.bones[j].add(ball);
-      if (p < 0) continue;
+      // No capsule from a root to its child: that link (e.g. joint_Root on the ground to the Hips)
+      // is the root motion, not a body part.
+      if (p < 0 || sk.parents[p] < 0) continue;
       const off = new THREE.Vector3(sk.offsets[3 * j], sk.offsets[3 * j + 1], sk.offsets[3 * j + 2]);
       const len = off.length();
       if (len < 1e-4) continue;
@@ -263,7 +265,7 @@ export class Viewer {
     const target = new THREE.Vector3(this.hipsWorld.x, Math.max(0.8, this.hipsWorld.y), this.hipsWorld.z);
     if (snapCamera || !this.lastHips) {
       const offset = this.camera.position.clone().sub(this.controls.target);
-      if (snapCamera) offset.set(4.5, 3.5, -6.5);
+      if (snapCamera) offset.set(3, 2.2, -4.6);
       this.controls.target.copy(target);
       this.camera.position.copy(target).add(offset);
     } else {
