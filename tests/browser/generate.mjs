@@ -3,12 +3,20 @@
 // more than 2000 frames whose report's segments tile the frames; the Hips of the skeleton the page
 // renders (window.s2m.hipPositions()) follow report.planned_trajectory (mean distance < 0.3 m, and
 // they agree with the module's own Hips); the page's "Download GLB" gives a file that three.js's
-// GLTFLoader (in the page) loads back with one key per frame; the page shows the timeline and the
+// GLTFLoader (in the page) loads back with one key
+// per frame and the Khronos glTF validator accepts; the page shows the timeline and the
 // generation time; no console or page error. Screenshot: build-browser/generate.png.
-// Prints one JSON line: {"test": "generate", "frames": ..., "ms": ..., ...} (ms: in the browser).
+// Prints one JSON line: {"test": "generate", "frames": ..., "ms": ..., ...}: ms is the module's
+// generation time in the browser (a second generation: the first builds the text matcher), wall_ms
+// the whole window.s2m.generate() call, *_at_ms since the navigation began (ready, the first motion
+// the page showed by itself), first_motion_after_load_ms since the load event.
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
-import { fixtureText, runBrowserTest } from './harness.mjs';
+import { createRequire } from 'node:module';
+import { join } from 'node:path';
+import { ROOT, fixtureText, runBrowserTest } from './harness.mjs';
+
+const validator = createRequire(join(ROOT, 'web_demo', 'package.json'))('gltf-validator');
 
 const story = JSON.parse(fixtureText('stories/01-default-story.json')).story;
 
@@ -18,7 +26,11 @@ await runBrowserTest('generate', async ({ page }) => {
     timeout: 60_000,
   });
 
-  const timing = await page.evaluate(() => window.s2m.timing);
+  const timing = await page.evaluate(() => ({
+    ...window.s2m.timing,
+    loadEventEnd: performance.getEntriesByType('navigation')[0].loadEventEnd,
+    firstGenerateMs: window.s2m.last()?.result.ms,
+  }));
   assert.ok(timing.firstMotionAt > 0, 'the page did not show a motion by itself');
 
   const r = await page.evaluate(async (text) => {
@@ -78,6 +90,9 @@ await runBrowserTest('generate', async ({ page }) => {
   }, glb.toString('base64'));
   assert.ok(loaded.animations.length >= 1, 'the GLB has no animation');
   assert.equal(loaded.animations[0].times, r.frameCount, "the animation's time accessor count is not frameCount");
+  // And the Khronos glTF validator finds no error in it.
+  const v = await validator.validateBytes(new Uint8Array(glb));
+  assert.equal(v.issues.numErrors, 0, `gltf-validator: ${JSON.stringify(v.issues.messages.slice(0, 5))}`);
 
   // The BVH download names the frame count.
   const [bvhDownload] = await Promise.all([page.waitForEvent('download'), page.click('#download-bvh')]);
@@ -93,6 +108,7 @@ await runBrowserTest('generate', async ({ page }) => {
       frames: r.frameCount,
       fps: r.fps,
       ms: Math.round(r.ms),
+      first_generate_ms: Math.round(timing.firstGenerateMs),
       wall_ms: Math.round(r.wall),
       mean_hips_to_plan_m: Number(r.meanPlanned.toFixed(4)),
       glb_bytes: glb.length,
@@ -101,6 +117,7 @@ await runBrowserTest('generate', async ({ page }) => {
       load_database_ms: Math.round(timing.databaseMs),
       ready_at_ms: Math.round(timing.readyAt),
       first_motion_at_ms: Math.round(timing.firstMotionAt),
+      first_motion_after_load_ms: Math.round(timing.firstMotionAt - timing.loadEventEnd),
     }),
   );
 });
