@@ -2,7 +2,7 @@
 // view (viewer.js), play/pause and the scrub slider, the actions' timeline, the downloads and the
 // BVH panel. Once loaded it generates the default story, so the character moves right away.
 import './style.css';
-import { installApi } from './s2m.js';
+import { defaultSceneText, installApi } from './s2m.js';
 import { mountBvhPanel } from './bvh-panel.js';
 import { Viewer } from './viewer.js';
 import { DEFAULT_STORY } from './default-story.js';
@@ -16,6 +16,16 @@ const setStatus = (text, state) => {
 };
 
 $('story').value = DEFAULT_STORY;
+$('scene').value = defaultSceneText;
+$('scene-reset').addEventListener('click', () => {
+  $('scene').value = defaultSceneText;
+});
+// The scene text when the user changed it, else null (the module's built-in scene, the same one).
+const sceneArg = () => {
+  const t = $('scene').value;
+  if (t.trim() === defaultSceneText.trim()) return null;
+  return t;
+};
 const viewer = new Viewer($('view'));
 s2m.attachView(viewer);
 s2m.useSettings(() => {
@@ -57,6 +67,7 @@ $('timeline').addEventListener('click', (e) => {
 });
 
 let current = -1;
+let currentSegment = -1;
 viewer.onFrame((f) => {
   const n = viewer.frameCount;
   $('scrub').value = String(f);
@@ -70,8 +81,23 @@ viewer.onFrame((f) => {
     const a = actions[i];
     $('current-action').textContent = a ? `now: ${a.text}${a.location ? ` (to the ${a.location})` : ''}` : '';
   }
+  const segs = viewer.motion?.result.report.segments ?? [];
+  if (!segs[currentSegment] || f < segs[currentSegment].start_frame || f >= segs[currentSegment].end_frame) {
+    currentSegment = segs.findIndex((s) => f >= s.start_frame && f < s.end_frame);
+    const s = segs[currentSegment];
+    $('current-segment').textContent = !s
+      ? ''
+      : s.source === 'transition'
+        ? `transition (${s.method ?? 'blend'}), frames ${s.start_frame}–${s.end_frame}`
+        : `${s.source} ${s.clip ?? ''}${s.clip_frame !== undefined ? ` from frame ${s.clip_frame}` : ''}` +
+          `${s.similarity !== undefined ? `, text similarity ${Number(s.similarity).toFixed(2)}` : ''}` +
+          `, frames ${s.start_frame}–${s.end_frame}`;
+  }
 });
 
+$('follow').addEventListener('change', (e) => {
+  viewer.follow = e.target.checked;
+});
 $('play').addEventListener('click', () => {
   viewer.play();
   $('play').textContent = viewer.playing ? 'Pause' : 'Play';
@@ -102,7 +128,7 @@ async function generateFromPage() {
   // Let the status paint before the (synchronous) generation.
   await new Promise((ok) => requestAnimationFrame(() => setTimeout(ok, 0)));
   try {
-    const r = await s2m.generate($('story').value, null);
+    const r = await s2m.generate($('story').value, sceneArg());
     const secs = (r.frameCount / r.fps).toFixed(1);
     $('gen-time').textContent = `${r.frameCount} frames (${secs} s of motion) generated in ${r.ms.toFixed(0)} ms`;
     setStatus('ready', 'ready');
@@ -123,6 +149,7 @@ viewer.show = (motion) => {
   const r = motion.result;
   buildTimeline(r);
   current = -1;
+  currentSegment = -1;
   $('scrub').max = String(r.frameCount - 1);
   $('scrub').disabled = false;
   $('play').disabled = false;

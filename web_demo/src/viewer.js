@@ -72,6 +72,7 @@ export class Viewer {
     this.motion = null;
     this.frame = 0;
     this.playing = true;
+    this.follow = true;   // the camera follows the Hips
     this.time = 0;
     this.listeners = [];
     this.hipsWorld = new THREE.Vector3();
@@ -268,7 +269,7 @@ export class Viewer {
       if (snapCamera) offset.set(3, 2.2, -4.6);
       this.controls.target.copy(target);
       this.camera.position.copy(target).add(offset);
-    } else {
+    } else if (this.follow) {
       const d = target.clone().sub(this.controls.target);
       this.controls.target.add(d);
       this.camera.position.add(d);
