@@ -39,7 +39,7 @@ endforeach()
 set_tests_properties(cli_gltf_blender PROPERTIES TIMEOUT 300)
 
 # s2m generate: the built-in defaults, the report's invariants, determinism, bad input, batch mode.
-foreach(t generate_default generate_errors generate_batch)
+foreach(t generate_default generate_errors generate_batch inbetween)
   add_test(NAME cli_${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/generate_tests.sh ${t} ${S2M_BIN} ${CLI_WORK}/${t})
 endforeach()
 set_tests_properties(cli_generate_default cli_generate_batch PROPERTIES TIMEOUT 300)

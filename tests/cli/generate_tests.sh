@@ -164,6 +164,31 @@ JSONL
   # Lines 1, 4, 7 (0-based): not JSON, the repeated id (ids are checked within one run), dancer.
   [ -s one/dancer.bvh ] && [ ! -e one/runner.bvh ] || fail "shard 1/3 wrote: $(ls one)"
   ;;
+inbetween)
+  # A motion of our own to cut into: the built-in story, BVH only.
+  "$s2m" generate --quiet --no-gltf --no-report --out "$work/take.bvh" || fail "generate"
+  for m in slerp inertial; do
+    "$s2m" inbetween --input "$work/take.bvh" --start 100 --length 30 --method $m --out "$work/$m.bvh" || fail "inbetween $m"
+    python3 - "$work/take.bvh" "$work/$m.bvh" <<'PY' || fail "inbetween $m: frames outside the transition"
+import sys
+rows = lambda p: open(p).read().split("Frame Time:")[1].split("\n")[1:]
+a, b = rows(sys.argv[1]), rows(sys.argv[2])
+assert len(a) == len(b), (len(a), len(b))
+changed = [f for f in range(len(a)) if a[f] != b[f]]
+assert changed and min(changed) >= 100 and max(changed) < 130, (changed[:3], changed[-3:])
+assert open(sys.argv[1]).read().split("MOTION")[0] == open(sys.argv[2]).read().split("MOTION")[0], "the hierarchy changed"
+PY
+  done
+  "$s2m" info "$work/inertial.bvh" >/dev/null || fail "the output does not read back"
+  expect_error 2 "$work/take.bvh: --start" "$s2m" inbetween --input "$work/take.bvh" --start 1 --length 5 --out "$work/x.bvh"
+  expect_error 2 "$work/take.bvh: --length" "$s2m" inbetween --input "$work/take.bvh" --start 100 --length 99999 --out "$work/x.bvh"
+  expect_error 2 "--length" "$s2m" inbetween --input "$work/take.bvh" --start 100 --length 0 --out "$work/x.bvh"
+  expect_error 2 "--start" "$s2m" inbetween --input "$work/take.bvh" --start -3 --length 5 --out "$work/x.bvh"
+  expect_error 2 "--method" "$s2m" inbetween --input "$work/take.bvh" --start 100 --length 5 --method pmt --out "$work/x.bvh"
+  expect_error 2 "--method" "$s2m" inbetween --input "$work/take.bvh" --start 100 --length 5 --method cubic --out "$work/x.bvh"
+  expect_error 2 "$work/none.bvh" "$s2m" inbetween --input "$work/none.bvh" --start 100 --length 5 --out "$work/x.bvh"
+  [ ! -e "$work/x.bvh" ] || fail "a failed inbetween left an output"
+  ;;
 *) fail "unknown case $case_" ;;
 esac
 echo "ok $case_"

@@ -25,6 +25,7 @@ registered add_plan(CLI::App& app);
 registered add_schedule(CLI::App& app);
 registered add_follow(CLI::App& app);
 registered add_generate(CLI::App& app);
+registered add_inbetween(CLI::App& app);
 
 /// A finite number, surrounding blanks and a leading '+' allowed; false for anything else.
 bool parse_number(std::string_view s, double& v);

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
     const std::vector<s2m::cli::registered> commands{s2m::cli::add_info(app), s2m::cli::add_convert(app),
                                                      s2m::cli::add_build_db(app), s2m::cli::add_path(app),
                                                      s2m::cli::add_plan(app), s2m::cli::add_schedule(app),
-                                                     s2m::cli::add_follow(app), s2m::cli::add_generate(app)};
+                                                     s2m::cli::add_follow(app), s2m::cli::add_generate(app), s2m::cli::add_inbetween(app)};
 
     try {
         app.parse(argc, argv);

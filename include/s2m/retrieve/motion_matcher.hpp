@@ -293,7 +293,7 @@ private:
     template <class Target> void correct_root(const Target& target, std::uint32_t shown) {
         const target_sample now = target(time_);
         const vec2d err = now.position - world_.position;
-        const double touching = db_->contacts[shown] != 0;
+        const bool touching = db_->contacts[shown] != 0;
         const double cap = (touching ? opt_.max_correction_contact : opt_.max_correction_free) * dt_;
         vec2d fix = err * (1.0 - std::exp(-opt_.correction_rate * dt_));
         if (fix.norm() > cap) fix *= cap / fix.norm();
