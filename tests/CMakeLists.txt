@@ -52,7 +52,7 @@ s2m_add_test_suite(test_text SOURCES text/test_lexicon.cpp text/test_lexical_enc
 s2m_add_test_suite(test_retrieve SOURCES retrieve/test_text_match.cpp retrieve/test_motion_matcher.cpp
   retrieve/test_candidates.cpp retrieve/test_timeline_retrieval.cpp retrieve/test_polyline_target.cpp)
 
-s2m_add_test_suite(test_blend SOURCES blend/test_inertialization.cpp)
+s2m_add_test_suite(test_blend SOURCES blend/test_inertialization.cpp blend/test_pmt_transition.cpp)
 
 s2m_add_test_suite(test_metrics SOURCES metrics/test_quality.cpp)
 

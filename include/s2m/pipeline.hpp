@@ -137,8 +137,8 @@ public:
     }
     template <motion_sink Sink>
     generation_result generate(const story_plan& plan, const pipeline_options& o, Sink& sink,
-                               const progress_callback& progress = {}) const {
-        return generate_motion(*db_, plan, o, sink, progress);
+                               const progress_callback& progress = {}, const transition_blender& blender = {}) const {
+        return generate_motion(*db_, plan, o, sink, progress, 30, arrival_options{}, blender);
     }
 
 private:

@@ -79,11 +79,17 @@ PY
   "$s2m" generate --quiet --blend slerp --out "$work/slerp.bvh" --no-gltf || fail "--blend slerp"
   check_report "$work/slerp.report.json" "$work/slerp.bvh" any
   "$s2m" generate --quiet --blend none --out "$work/none.bvh" --no-gltf --no-report || fail "--blend none"
-  python3 - "$work/slerp.report.json" "$work/slerp.bvh" "$work/none.bvh" <<'PY' || fail "slerp transitions"
+  # --blend pmt: the network's transitions in the same places (the spec's "method" field).
+  "$s2m" generate --quiet --blend pmt --out "$work/pmt.bvh" --no-gltf || fail "--blend pmt"
+  check_report "$work/pmt.report.json" "$work/pmt.bvh" any
+  expect_error 2 "--weights" "$s2m" generate --quiet --blend inertial --weights w.safetensors --out "$work/x.bvh"
+  expect_error 2 "$work/none.safetensors" "$s2m" generate --quiet --blend pmt --weights "$work/none.safetensors" --out "$work/x.bvh"
+  for m in slerp pmt; do
+  python3 - "$work/$m.report.json" "$work/$m.bvh" "$work/none.bvh" $m <<'PY' || fail "$m transitions"
 import json, sys
 r = json.load(open(sys.argv[1]))
 gen = [s for s in r["segments"] if s["source"] == "transition"]
-assert gen and all(s["transition"] == "slerp" for s in gen), "no slerp transition segments"
+assert gen and all(s["transition"] == s["method"] == sys.argv[4] for s in gen), "no transition segments of " + sys.argv[4]
 inside = set(f for s in gen for f in range(s["start_frame"], s["end_frame"]))
 a = open(sys.argv[2]).read().split("MOTION")[1].strip().split("\n")[2:]
 b = open(sys.argv[3]).read().split("MOTION")[1].strip().split("\n")[2:]
@@ -95,6 +101,7 @@ hips = lambda line: line.split()[6:9]
 same = sum(1 for f in range(len(a)) if f not in inside and hips(a[f]) == hips(b[f]))
 assert same == len(a) - len(inside), (same, len(a), len(inside))
 PY
+  done
   # --blend none cuts; a ready schedule; a story on standard input.
   "$s2m" generate --quiet --blend none --out "$work/cut.bvh" --no-gltf || fail "--blend none"
   grep -q '"blend":"none"' "$work/cut.report.json" || fail "the report does not say blend none"
@@ -167,7 +174,7 @@ JSONL
 inbetween)
   # A motion of our own to cut into: the built-in story, BVH only.
   "$s2m" generate --quiet --no-gltf --no-report --out "$work/take.bvh" || fail "generate"
-  for m in slerp inertial; do
+  for m in slerp inertial pmt; do
     "$s2m" inbetween --input "$work/take.bvh" --start 100 --length 30 --method $m --out "$work/$m.bvh" || fail "inbetween $m"
     python3 - "$work/take.bvh" "$work/$m.bvh" <<'PY' || fail "inbetween $m: frames outside the transition"
 import sys
@@ -184,7 +191,12 @@ PY
   expect_error 2 "$work/take.bvh: --length" "$s2m" inbetween --input "$work/take.bvh" --start 100 --length 99999 --out "$work/x.bvh"
   expect_error 2 "--length" "$s2m" inbetween --input "$work/take.bvh" --start 100 --length 0 --out "$work/x.bvh"
   expect_error 2 "--start" "$s2m" inbetween --input "$work/take.bvh" --start -3 --length 5 --out "$work/x.bvh"
-  expect_error 2 "--method" "$s2m" inbetween --input "$work/take.bvh" --start 100 --length 5 --method pmt --out "$work/x.bvh"
+  # The network: 10 context frames, at most 70 to generate; its weights file checked.
+  expect_error 2 "$work/take.bvh: --start" "$s2m" inbetween --input "$work/take.bvh" --start 9 --length 5 --method pmt --out "$work/x.bvh"
+  expect_error 2 "$work/take.bvh: --length" "$s2m" inbetween --input "$work/take.bvh" --start 100 --length 71 --method pmt --out "$work/x.bvh"
+  expect_error 2 "--weights" "$s2m" inbetween --input "$work/take.bvh" --start 100 --length 5 --weights w.safetensors --out "$work/x.bvh"
+  printf 'not a weights file' >"$work/bad.safetensors"
+  expect_error 2 "$work/bad.safetensors@0" "$s2m" inbetween --input "$work/take.bvh" --start 100 --length 5 --method pmt --weights "$work/bad.safetensors" --out "$work/x.bvh"
   expect_error 2 "--method" "$s2m" inbetween --input "$work/take.bvh" --start 100 --length 5 --method cubic --out "$work/x.bvh"
   expect_error 2 "$work/none.bvh" "$s2m" inbetween --input "$work/none.bvh" --start 100 --length 5 --out "$work/x.bvh"
   [ ! -e "$work/x.bvh" ] || fail "a failed inbetween left an output"

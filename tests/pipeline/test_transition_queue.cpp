@@ -184,3 +184,61 @@ TEST_CASE("motion stream: slerp transitions replace only the cuts, answered in n
     CHECK(replaced > 0);
     CHECK(differ == 0);
 }
+
+TEST_CASE("motion stream: the network's transitions fill the same gaps, the same whether answered at once or late") {
+    const motion_database db = load_database_file(test::repo_data("default.s2mdb"));
+    const lexicon lex = lexicon::load(test::repo_data("lexicon.s2mlex"));
+    std::vector<std::string> vocabulary;
+    for (const auto& [content, meaning] : bandai::content_meanings) vocabulary.emplace_back(meaning);
+    const schedule::rule_scheduler rules(lex, vocabulary);
+    const lexical_encoder enc(lex);
+    const text_matcher match(enc, db);
+    const story_planner planner(db, lex);
+    const auto plan = planner.plan(rules.schedule(schedule::default_story, default_scene()), default_scene(), match);
+    // A random-weight network with the real state layout (tests/fixtures/nn, make_transition_fixture.py).
+    pmt_transition net(nn::safetensors::load(test::fixture("nn/pmt_layout.safetensors")), db.skel);
+
+    auto collect = [&](blend_method b, bool late) {
+        pipeline_options o;
+        o.blend = b;
+        motion_stream s(db, plan, o);
+        if (b == blend_method::pmt && !late) s.set_blender(pmt_blender(net));
+        const transition_blender answer = pmt_blender(net);
+        std::vector<vec3d> hips;
+        std::vector<bool> generated;
+        while (!s.done()) {
+            const stream_frame* f = late ? s.try_next() : &s.next();
+            if (!f) {
+                for (const auto& r : s.pending()) {
+                    const auto w = s.window(r);
+                    std::vector<quatd> rot(r.length * db.joint_count());
+                    std::vector<vec3d> tr(r.length * db.joint_count());
+                    answer(w, rot, tr);
+                    s.complete(r.id, rot, tr);
+                }
+                continue;
+            }
+            hips.push_back(f->world_pose->translations[db.root.joint]);
+            generated.push_back(s.finish_segment().source == std::string_view("transition"));
+        }
+        return std::pair{hips, generated};
+    };
+    const auto [slerp_hips, slerp_gen] = collect(blend_method::slerp, false);
+    const auto [pmt_hips, pmt_gen] = collect(blend_method::pmt, false);
+    const auto [late_hips, late_gen] = collect(blend_method::pmt, true);
+    REQUIRE(pmt_hips.size() == plan.frame_count);
+    CHECK(pmt_gen == slerp_gen);
+    CHECK(late_hips == pmt_hips);
+    std::size_t inside = 0, moved = 0, outside_differ = 0;
+    for (std::size_t f = 0; f < pmt_hips.size(); ++f) {
+        if (pmt_gen[f]) {
+            ++inside;
+            moved += (pmt_hips[f] - slerp_hips[f]).norm() > 1e-6;
+        } else {
+            outside_differ += (pmt_hips[f] - slerp_hips[f]).norm() > 0;
+        }
+    }
+    CHECK(inside > 0);
+    CHECK(moved > inside / 2);   // the network, not the placeholder
+    CHECK(outside_differ == 0);
+}

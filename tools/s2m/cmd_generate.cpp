@@ -173,7 +173,7 @@ struct progress_bar {
 
 struct options {
     std::string story, schedule, scene, db, out = "out.bvh", gltf, report, llm, model, llm_timeout = "60", blend = "inertial",
-                                            radius = "0.3", batch, out_dir, shard;
+                                            radius = "0.3", batch, out_dir, shard, weights;
     std::uint64_t seed = 0;
     bool quiet = false, no_gltf = false, no_report = false;
 };
@@ -202,9 +202,13 @@ public:
         if (o.blend == "none") popt_.blend = blend_method::none;
         else if (o.blend == "inertial") popt_.blend = blend_method::inertial;
         else if (o.blend == "slerp") popt_.blend = blend_method::slerp;
-        else if (o.blend == "pmt")
-            throw s2m::error("--blend", "pmt: the transition network is not trained yet in this version; use inertial or none");
+        else if (o.blend == "pmt") {
+            popt_.blend = blend_method::pmt;
+            pmt_.emplace(nn::safetensors::load(o.weights.empty() ? data_file("pmt.safetensors") : std::filesystem::path(o.weights)),
+                         db_.skel);
+        }
         else throw s2m::error("--blend", "expected pmt, inertial, slerp or none, found '" + o.blend + "'");
+        if (!o.weights.empty() && o.blend != "pmt") throw s2m::error("--weights", "needs --blend pmt");
         if (!parse_number(o.radius, popt_.radius) || !(popt_.radius >= 0 && popt_.radius < 100))
             throw s2m::error("--radius", "expected meters from 0 to 100, found '" + o.radius + "'");
     }
@@ -229,7 +233,7 @@ public:
         if (plan.frame_count == 0) throw s2m::error(schedule_text ? schedule_name : story_name, "nothing to animate (no actions)");
         output_files out(db_, plan, po, bvh, glb, report);
         progress_bar bar{progress, label};
-        const generation_result r = pipe_.generate(plan, po, out, std::ref(bar));
+        const generation_result r = pipe_.generate(plan, po, out, std::ref(bar), pmt_ ? pmt_blender(*pmt_) : transition_blender{});
         generation_timing t;
         t.schedule = plan.timing.schedule;
         t.path = plan.timing.path;
@@ -250,6 +254,7 @@ private:
     any_scheduler scheduler_;
     story_pipeline<any_scheduler, text_matcher<lexical_encoder>> pipe_;
     pipeline_options popt_;
+    std::optional<pmt_transition> pmt_;
 
     /// The scheduler's motion vocabulary: the Bandai contents' meanings for the built-in database,
     /// else the database's own content descriptions (as `s2m schedule` does).
@@ -366,6 +371,7 @@ registered add_generate(CLI::App& app) {
     cmd->add_option("--llm", o->llm, "base URL of an OpenAI-compatible API for the scheduler (key from S2M_LLM_API_KEY)");
     cmd->add_option("--model", o->model, "the model name to ask for (with --llm)");
     cmd->add_option("--llm-timeout", o->llm_timeout, "seconds to wait for the LLM, per request")->default_val("60");
+    cmd->add_option("--weights", o->weights, "the transition network's weights for --blend pmt (.safetensors); default: the built-in data/pmt.safetensors");
     cmd->add_option("--blend", o->blend, "transitions: inertial (default), none (cuts), slerp (cuts replaced by slerp, the in-betweening baseline) or pmt (the transition network)")
         ->default_val("inertial");
     cmd->add_option("--radius", o->radius, "the character's radius for path finding, m")->default_val("0.3");

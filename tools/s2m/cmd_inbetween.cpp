@@ -1,16 +1,19 @@
 // s2m inbetween --input FILE.bvh --start F --length N [--method slerp|inertial|pmt] --out FILE.bvh
 // Replaces frames F..F+N-1 with a generated transition, from the frames before F (context) and frame
 // F+N (the target). Every other frame is copied unchanged: its text line is the input's. Methods:
-// blend/inbetween.hpp; pmt (the transition network) is refused until its weights are trained.
+// blend/inbetween.hpp; pmt is the transition network (data/pmt.safetensors, or --weights FILE).
 #include "commands.hpp"
+#include "data_files.hpp"
 
 #include <s2m/blend/inbetween.hpp>
 #include <s2m/io/bvh.hpp>
 #include <s2m/io/file.hpp>
+#include <s2m/nn/safetensors.hpp>
 
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,7 +22,7 @@ namespace s2m::cli {
 registered add_inbetween(CLI::App& app) {
     auto* cmd = app.add_subcommand("inbetween", "replace frames F..F+N-1 of a take with a generated transition (BVH out)");
     struct options {
-        std::string input, out, method = "inertial", start, length, unit;
+        std::string input, out, method = "inertial", start, length, unit, weights;
         bool timing = false;
     };
     auto o = std::make_shared<options>();
@@ -28,6 +31,7 @@ registered add_inbetween(CLI::App& app) {
     cmd->add_option("--length", o->length, "frames to generate")->required();
     cmd->add_option("--method", o->method, "slerp, inertial (default) or pmt (the transition network)")->default_val("inertial");
     cmd->add_option("--out", o->out, "output BVH file")->required();
+    cmd->add_option("--weights", o->weights, "the network's weights for --method pmt (.safetensors); default: the built-in data/pmt.safetensors");
     cmd->add_flag("--timing", o->timing, "print the transition's time in ms on stderr");
     add_unit_option(*cmd, o->unit);
     return {cmd, [o]() {
@@ -37,18 +41,24 @@ registered add_inbetween(CLI::App& app) {
         if (!parse_number(o->length, length) || length < 1 || length != std::floor(length) || length > 1e9)
             throw s2m::error("--length", "expected a whole number of frames >= 1, found '" + o->length + "'");
         inbetween_method method = inbetween_method::inertial;
+        const bool pmt = o->method == "pmt";
         if (o->method == "slerp") method = inbetween_method::slerp;
-        else if (o->method == "pmt")
-            throw s2m::error("--method", "pmt: the transition network is not trained yet in this version; use inertial or slerp");
-        else if (o->method != "inertial") throw s2m::error("--method", "expected slerp, inertial or pmt, found '" + o->method + "'");
+        else if (o->method != "inertial" && !pmt) throw s2m::error("--method", "expected slerp, inertial or pmt, found '" + o->method + "'");
+        if (!o->weights.empty() && !pmt) throw s2m::error("--weights", "needs --method pmt");
         const std::string text = io::read_file(o->input);
         bvh::read_options ro;
         ro.meters_per_unit = parse_unit(o->unit);
         bvh::document d = bvh::read(text, o->input, ro);
         const auto first = std::size_t(start), n = std::size_t(length);
+        std::optional<pmt_transition> net;
+        if (pmt) {
+            const auto w = o->weights.empty() ? data_file("pmt.safetensors") : std::filesystem::path(o->weights);
+            net.emplace(nn::safetensors::load(w), d.skel);
+        }
         try {
             const auto t0 = std::chrono::steady_clock::now();
-            inbetween(d.motion, first, n, method);
+            if (net) inbetween(d.motion, first, n, *net);
+            else inbetween(d.motion, first, n, method);
             const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
             if (o->timing) std::fprintf(stderr, "transition of %zu frames: %.3f ms\n", n, ms);
         } catch (const s2m::error& e) {

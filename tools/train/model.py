@@ -75,7 +75,7 @@ def keyframe_distances(generate):
     """generate [B, T] bool -> [B, T, 2] float: frames to the nearest known frame at or before and at or
     after each frame (the window's edge where there is none)."""
     b, t = generate.shape
-    idx = torch.arange(t).expand(b, t)
+    idx = torch.arange(t, device=generate.device).expand(b, t)
     known = ~generate
     prev = torch.where(known, idx, torch.zeros_like(idx))
     prev = torch.cummax(prev, dim=1).values
@@ -90,7 +90,8 @@ def attention_masks(generate, steps):
     out = []
     for s in range(steps):
         hidden = central_hidden(generate, s, steps)
-        m = torch.where(hidden, torch.tensor(HIDDEN_LOGIT), torch.tensor(0.0))  # [B, T] per key
+        m = torch.where(hidden, torch.full(hidden.shape, HIDDEN_LOGIT, device=generate.device),
+                        torch.zeros(hidden.shape, device=generate.device))  # [B, T] per key
         out.append(m.unsqueeze(1).expand(b, t, t))
     return torch.stack(out)
 
@@ -111,7 +112,7 @@ class ProgressiveMaskTransformer(nn.Module):
         self.decoder = nn.Sequential(nn.Linear(d_model, d_model), nn.PReLU(), nn.Linear(d_model, state_width))
 
     def rel_index(self, t):
-        i = torch.arange(t)
+        i = torch.arange(t, device=self.rel_pos.device)
         return (i.unsqueeze(0) - i.unsqueeze(1) + self.max_tokens - 1)  # [T, T]: j - i + Tm - 1
 
     def masks_for(self, generate, passes):
@@ -130,24 +131,28 @@ class ProgressiveMaskTransformer(nn.Module):
             kd = keyframe_distances(generate)
         if masks is None:
             masks = self.masks_for(generate, passes)
-        t = x.shape[1]
-        rel_index = self.rel_index(t)
+        rel_index = self.rel_index(x.shape[1])
+        kp = self.kpe(kd)  # the same for every pass
         cur, outs = x, []
-        gen = generate.unsqueeze(-1)
         for it in range(passes):
-            h = self.encoder(cur) + self.kpe(kd) + self.step_embedding[it]
-            for l, layer in enumerate(self.layers):
-                m = None
-                if self.mask_schedule == "iteration":
-                    m = masks[it]
-                elif self.mask_schedule == "layer":
-                    m = masks[l]
-                h = layer(h, m, self.rel_pos, rel_index)
-            y = self.decoder(self.final_norm(h))
-            state = torch.where(gen, cur[..., :-1] + y, cur[..., :-1])
+            state = self.run_pass(cur, kp, masks, it, rel_index)
             outs.append(state)
             cur = torch.cat([state, x[..., -1:]], dim=-1)
         return outs if all_passes else outs[-1]
+
+    def run_pass(self, cur, kp, masks, it, rel_index):
+        """Pass it of the network: cur [B, T, S+1] (the state so far and the generate column), kp the
+        keyframe-distance embedding -> the new state [B, T, S] (known frames copied from cur)."""
+        h = self.encoder(cur) + kp + self.step_embedding[it]
+        for l, layer in enumerate(self.layers):
+            m = None
+            if self.mask_schedule == "iteration":
+                m = masks[it]
+            elif self.mask_schedule == "layer":
+                m = masks[l]
+            h = layer(h, m, self.rel_pos, rel_index)
+        y = self.decoder(self.final_norm(h))
+        return torch.where(cur[..., -1:] > 0.5, cur[..., :-1] + y, cur[..., :-1])
 
     def metadata(self):
         return {"format": "s2m-pmt-1", "mask_schedule": self.mask_schedule}

@@ -73,50 +73,6 @@ LICENSE = ("Trained on the Bandai Namco Research Motion Dataset (Kobayashi et al
            "these weights are derived from it and carry the same license (non-commercial, attribution).")
 
 
-def keyframe_distances(generate):
-    """model.keyframe_distances on generate's device."""
-    b, t = generate.shape
-    idx = torch.arange(t, device=generate.device).expand(b, t)
-    known = ~generate
-    prev = torch.cummax(torch.where(known, idx, torch.zeros_like(idx)), dim=1).values
-    nxt = torch.where(known, idx, torch.full_like(idx, t - 1))
-    nxt = torch.flip(torch.cummin(torch.flip(nxt, [1]), dim=1).values, [1])
-    return torch.stack([idx - prev, nxt - idx], dim=-1).float()
-
-
-def attention_masks(generate, steps):
-    """model.attention_masks on generate's device."""
-    b, t = generate.shape
-    out = []
-    for s in range(steps):
-        hidden = M.central_hidden(generate, s, steps)
-        m = torch.where(hidden, torch.full(hidden.shape, M.HIDDEN_LOGIT, device=generate.device),
-                        torch.zeros(hidden.shape, device=generate.device))
-        out.append(m.unsqueeze(1).expand(b, t, t))
-    return torch.stack(out)
-
-
-class Network(M.ProgressiveMaskTransformer):
-    """model.ProgressiveMaskTransformer (same tensors, same function) whose bookkeeping tensors are made
-    on the weights' device, so that it also trains on a GPU."""
-
-    def rel_index(self, t):
-        i = torch.arange(t, device=self.rel_pos.device)
-        return i.unsqueeze(0) - i.unsqueeze(1) + self.max_tokens - 1
-
-    def masks_for(self, generate, passes):
-        if self.mask_schedule == "iteration":
-            return attention_masks(generate, passes)
-        if self.mask_schedule == "layer":
-            return attention_masks(generate, len(self.layers))
-        return None
-
-    def forward(self, x, kd=None, masks=None, passes=None, all_passes=False):
-        if kd is None:
-            kd = keyframe_distances(x[..., -1] > 0.5)
-        return super().forward(x, kd, masks, passes, all_passes)
-
-
 def load_checkpoint(path):
     try:
         return torch.load(path, map_location="cpu", weights_only=False)
@@ -126,7 +82,7 @@ def load_checkpoint(path):
 
 def build_model(arch):
     kind = MODELS[arch["model"]]
-    m = Network(W.STATE, d_model=arch["d_model"], heads=arch["heads"], layers=arch["layers"],
+    m = M.ProgressiveMaskTransformer(W.STATE, d_model=arch["d_model"], heads=arch["heads"], layers=arch["layers"],
                                      ffn=arch["ffn"], max_tokens=W.MAX_TOKENS, iterations=kind["iterations"],
                                      kpe_hidden=arch["kpe_hidden"], mask_schedule=kind["mask_schedule"])
     with torch.no_grad():  # start exactly at the placeholder
@@ -135,12 +91,30 @@ def build_model(arch):
     return m
 
 
-def plain_model(arch):
-    """The same network as model.ProgressiveMaskTransformer itself (for the weights file and ONNX)."""
-    kind = MODELS[arch["model"]]
-    return M.ProgressiveMaskTransformer(W.STATE, d_model=arch["d_model"], heads=arch["heads"], layers=arch["layers"],
-                                        ffn=arch["ffn"], max_tokens=W.MAX_TOKENS, iterations=kind["iterations"],
-                                        kpe_hidden=arch["kpe_hidden"], mask_schedule=kind["mask_schedule"])
+def train_outputs(model, x, passes_trained, rng, first_pass_only=False):
+    """The outputs that get the loss, as the list window_losses takes, and the pass weights.
+    "all": every pass of one forward, weights pass_weights(r). "one": one pass k per batch, drawn with
+    probability pass_weights(r)[k] (k = 0 while first_pass_only); passes before it run without
+    gradient (as at inference), so a batch costs about (1 + k/3) passes' work instead of 3 and the
+    network learns each pass from its own earlier output."""
+    r = model.iterations
+    if passes_trained == "all" or r == 1:
+        return model(x, all_passes=True), pass_weights(r)
+    k = 0 if first_pass_only else int(rng.choice(r, p=pass_weights(r)))
+    generate = x[..., -1] > 0.5
+    first = generate[:1]
+    if bool((generate == first).all()):  # a batch has one gap: one row of distances and masks serves all
+        generate = first
+    kd = M.keyframe_distances(generate)
+    masks = model.masks_for(generate, r)
+    rel_index = model.rel_index(x.shape[1])
+    cur = x
+    with torch.no_grad():
+        kp = model.kpe(kd)
+        for it in range(k):
+            cur = torch.cat([model.run_pass(cur, kp, masks, it, rel_index), x[..., -1:]], dim=-1)
+    out = model.run_pass(cur, model.kpe(kd), masks, k, rel_index)
+    return [out], [1.0]
 
 
 def pass_weights(r):
@@ -148,15 +122,16 @@ def pass_weights(r):
     return [v / sum(w) for v in w]
 
 
-def window_losses(win, outs, mean, std, weights=LOSS_WEIGHTS, pos_scale=None):
-    """outs: list of the passes' normalised outputs [B, T, S]. -> (total, dict of the last pass's terms).
-    pos_scale [J, 3]: the position term's errors are divided by it (None: meters)."""
+def window_losses(win, outs, mean, std, weights=LOSS_WEIGHTS, pos_scale=None, pass_w=None):
+    """outs: list of the passes' normalised outputs [B, T, S], pass_w their weights (default
+    pass_weights) -> (total, dict of the last output's terms). pos_scale [J, 3]: the position term's
+    errors are divided by it (None: meters)."""
     t = win.x.shape[1]
     sl = slice(W.CONTEXT, t - 1)
     gt = win.state
     gvel = win.gp[:, W.CONTEXT:] - win.gp[:, W.CONTEXT - 1:-1]
     total, terms = 0.0, {}
-    for pw, out in zip(pass_weights(len(outs)), outs):
+    for pw, out in zip(pass_w or pass_weights(len(outs)), outs):
         st = out * std + mean
         _, _, gp = win.positions_of_state(st)
         vel = gp[:, W.CONTEXT:] - gp[:, W.CONTEXT - 1:-1]
@@ -268,6 +243,14 @@ def main():
                     help="the FK position term in meters (default), or z-scored per joint and coordinate by L2P's statistics "
                          "(bench, weight 0.45, threshold 0.1; at 50k windows of the context model no better in L2P's mean and "
                          "worse in L2Q, NPSS, skating and meters)")
+    ap.add_argument("--passes-trained", choices=["one", "all"], default="one",
+                    help="with r > 1 passes: train one pass per batch, drawn with weights 1:2:3, the passes before it "
+                         "without gradient (default; about 2.3x the windows per second), or all r passes of every batch "
+                         "with those loss weights")
+    ap.add_argument("--first-pass-windows", type=int, default=40000,
+                    help="with --passes-trained one: train only the first pass (every frame to generate hidden) for this "
+                         "many windows first (a curriculum: at 36k windows of 1:2:3 sampling from the start the network "
+                         "was still at the interpolation's error, while the first pass alone leaves it after 10-20k)")
     ap.add_argument("--onnx", action="store_true", help="also write DIR/NAME.onnx at the end")
     ap.add_argument("--export-only", action="store_true", help="load the checkpoint, write the weights (+ ONNX), stop")
     a = ap.parse_args()
@@ -279,7 +262,9 @@ def main():
     base = os.path.join(a.checkpoint, name)
 
     arch = dict(model=a.model, d_model=a.d_model, layers=a.layers, heads=a.heads, ffn=a.ffn, kpe_hidden=a.kpe_hidden, batch=a.batch,
-                pos_space=a.pos_space)
+                pos_space=a.pos_space, passes_trained=a.passes_trained if MODELS[a.model]["iterations"] > 1 else "all")
+    if arch["passes_trained"] == "one":
+        arch["first_pass_windows"] = a.first_pass_windows
     ck = load_checkpoint(ck_path) if os.path.exists(ck_path) else None
     if ck:
         if ck["arch"] != arch:
@@ -290,7 +275,7 @@ def main():
         if not ck:
             print(f"train: no checkpoint {ck_path}", file=sys.stderr)
             return 2
-        m = plain_model(arch)
+        m = build_model(arch)
         m.load_state_dict(ck["model"])
         print(json.dumps({"written": export(m.eval(), ck, base, onnx=True), "windows_seen": ck["windows"]}))
         return 0
@@ -338,7 +323,7 @@ def main():
         return ck_new
 
     def cpu_copy():
-        m = plain_model(arch)
+        m = build_model(arch)
         m.load_state_dict({k: v.detach().cpu() for k, v in model.state_dict().items()})
         return m.eval()
 
@@ -358,8 +343,9 @@ def main():
         win = W.Window(q, h, c, n, mean, std, takes.offsets, parents)
         for g in opt.param_groups:
             g["lr"] = lr_at(windows, sched["horizon"], sched["peak"], sched["warmup"])
-        outs = model(win.x, all_passes=True)
-        loss, terms = window_losses(win, outs, mean, std, weights, pos_scale)
+        outs, pw = train_outputs(model, win.x, arch.get("passes_trained", "all"), rng,
+                                 first_pass_only=windows < arch.get("first_pass_windows", 0))
+        loss, terms = window_losses(win, outs, mean, std, weights, pos_scale, pw)
         with torch.no_grad():  # the placeholder's position term on the same batch: progress independent of n
             terms["pos_vs_slerp"] = terms["pos"] / max(window_losses(win, [win.x[..., :-1]], mean, std, weights, pos_scale)[1]["pos"], 1e-9)
         opt.zero_grad(set_to_none=True)

@@ -9,9 +9,12 @@
 //   damped spring (half-life 0.1 s, as the matcher's inertialisation), and whatever offset is left
 //   at the target is removed linearly over the gap so the target frame is met exactly. In-betweening
 //   has no destination clip, so this is what inertialisation means here.
+// - pmt: the transition network (blend/pmt_transition.hpp) from the network's context frames (10)
+//   before the gap and the target; gaps up to its longest transition (70 frames), else an error.
 #pragma once
 
 #include <s2m/blend/inertialization.hpp>
+#include <s2m/blend/pmt_transition.hpp>
 #include <s2m/blend/slerp_transition.hpp>
 #include <s2m/core/clip.hpp>
 #include <s2m/core/error.hpp>
@@ -74,6 +77,22 @@ inline void inbetween(clip& c, std::size_t first, std::size_t length, inbetween_
             tr(first + k)[j] += to[k * J + j] - w * to[length * J + j];
         }
     }
+}
+
+/// Replaces frames [first, first + length) of `c` in place with the network's transition; `net` must
+/// be bound to c's skeleton.
+inline void inbetween(clip& c, std::size_t first, std::size_t length, pmt_transition& net) {
+    detail::check_gap(c, first, length, net.context());
+    if (length > net.max_length())
+        throw error("--length", std::to_string(length) + " frames: the transition network makes at most " + std::to_string(net.max_length()) +
+                                    " (its training window); use --method inertial or slerp, or replace the gap in parts");
+    const std::size_t J = c.joint_count, begin = (first - net.context()) * J, frames = net.context() + length + 1;
+    std::vector<quatd> rot(length * J);
+    std::vector<vec3d> trans(length * J);
+    net.generate(std::span<const quatd>(c.rotations).subspan(begin, frames * J), std::span<const vec3d>(c.translations).subspan(begin, frames * J),
+                 length, rot, trans);
+    std::copy(rot.begin(), rot.end(), c.rotations.begin() + std::ptrdiff_t(first * J));
+    std::copy(trans.begin(), trans.end(), c.translations.begin() + std::ptrdiff_t(first * J));
 }
 
 }  // namespace s2m

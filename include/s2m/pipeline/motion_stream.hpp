@@ -21,6 +21,7 @@
 // the browser's onnxruntime-web does) and call it again. Generated frames form "transition" segments.
 #pragma once
 
+#include <s2m/blend/pmt_transition.hpp>
 #include <s2m/blend/slerp_transition.hpp>
 #include <s2m/core/forward_kinematics.hpp>
 #include <s2m/pipeline/story_plan.hpp>
@@ -67,6 +68,17 @@ inline void slerp_blender(const transition_window& w, std::span<quatd> rot, std:
     slerp_transition(std::span<const quatd>(w.rotations).subspan(before, j), std::span<const vec3d>(w.translations).subspan(before, j),
                      std::span<const quatd>(w.rotations).subspan(after, j), std::span<const vec3d>(w.translations).subspan(after, j),
                      r.length, rot, trans);
+}
+
+/// The network's blender (blend/pmt_transition.hpp), bound to `net` (which must outlive it). The
+/// queue's context must be the network's (transition_options::context, 10 by default).
+inline transition_blender pmt_blender(pmt_transition& net) {
+    return [&net](const transition_window& w, std::span<quatd> rot, std::span<vec3d> trans) {
+        if (w.request->context != net.context())
+            throw error("pmt_blender", "the transition window has " + std::to_string(w.request->context) +
+                                           " context frames, the network takes " + std::to_string(net.context()));
+        net.generate(w.rotations, w.translations, w.request->length, rot, trans);
+    };
 }
 
 class motion_stream {

@@ -74,6 +74,7 @@ public:
         e["similarity"] = r4(s.similarity);
         e["moving"] = s.moving;
         e["transition"] = std::string(s.transition);
+        if (s.source == std::string_view("transition")) e["method"] = std::string(s.transition);
         *out_ << (segments_++ ? "," : "") << e.dump();
     }
 
