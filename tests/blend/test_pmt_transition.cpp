@@ -157,3 +157,26 @@ TEST_CASE("PMT state layout: malformed metadata names the field") {
     CHECK_THROWS_WITH_AS(pmt_state_layout::parse(broken([](auto& j) { j["version"] = 2; }), "w.safetensors"),
                          doctest::Contains("/__metadata__/state_layout/version: must be 1"), s2m::error);
 }
+
+TEST_CASE("PMT transition: prepare, a network run elsewhere, finish gives what generate gives") {
+    const auto weights = safetensors::load(test::fixture("nn/pmt_layout.safetensors"));
+    const auto c = safetensors::load(test::fixture("nn/pmt_layout_case.safetensors"));
+    fixture_window w = window_from_fixture(weights, c, true);
+    pmt_transition pmt(weights, w.sk);
+    const std::size_t n = std::stoul(*c.metadata("transition")), J = w.sk.size(), T = pmt.context() + n + 1;
+    std::vector<quatd> rot(n * J), rot2(n * J);
+    std::vector<vec3d> trans(n * J), trans2(n * J);
+    pmt.generate(w.rot, w.trans, n, rot, trans);
+
+    const auto x = pmt.prepare(w.rot, w.trans, n, rot2, trans2);
+    const std::vector<float> input(x.begin(), x.end());
+    std::vector<float> y(T * pmt.layout().state_width);
+    nn::progressive_mask_transformer other(weights);   // "elsewhere": another instance of the network
+    other.forward(input, T, y);
+    CHECK_THROWS_WITH_AS(pmt.finish(std::span<const float>(y).first(y.size() - 1), n, rot2, trans2), doctest::Contains("finish()"),
+                         s2m::error);
+    pmt.finish(y, n, rot2, trans2);
+    CHECK(rot2 == rot);
+    CHECK(trans2 == trans);
+    CHECK_THROWS_WITH_AS(pmt.finish(y, n, rot2, trans2), doctest::Contains("finish()"), s2m::error);   // once per prepare
+}

@@ -195,6 +195,7 @@ public:
         gpos_.resize(t_max * joints_);
         x_.resize(t_max * (layout_.state_width + 1));
         y_.resize(t_max * layout_.state_width);
+        state_.resize(layout_.state_width);
         contacts_.resize(layout_.max_transition * 4);
     }
 
@@ -208,6 +209,17 @@ public:
     /// generated frames to out_rot / out_trans (n x joints). 1 <= n <= max_length().
     void generate(std::span<const quatd> window_rot, std::span<const vec3d> window_trans, std::size_t n,
                   std::span<quatd> out_rot, std::span<vec3d> out_trans) {
+        const auto x = prepare(window_rot, window_trans, n, out_rot, out_trans);
+        const std::size_t T = layout_.context + n + 1, S = layout_.state_width;
+        net_.forward(x, T, std::span<float>(y_.data(), T * S));
+        finish(std::span<const float>(y_.data(), T * S), n, out_rot, out_trans);
+    }
+
+    /// The first half of generate(), for a network run elsewhere (onnxruntime-web): writes the
+    /// placeholder to out_rot / out_trans and returns the network's input, (context + n + 1) x
+    /// (state_width + 1), valid until the next call.
+    std::span<const float> prepare(std::span<const quatd> window_rot, std::span<const vec3d> window_trans, std::size_t n,
+                                   std::span<quatd> out_rot, std::span<vec3d> out_trans) {
         const std::size_t C = layout_.context, J = joints_, S = layout_.state_width, T = C + n + 1;
         if (n == 0 || n > layout_.max_transition)
             throw error("pmt_transition", "a transition of " + std::to_string(n) + " frames; the network makes 1 to " +
@@ -260,17 +272,28 @@ public:
             for (std::size_t v = 0; v < S; ++v) x_[f * (S + 1) + v] = (x_[f * (S + 1) + v] - layout_.mean[v]) / layout_.std[v];
 
         tokens_ = T;
-        net_.forward(std::span<const float>(x_.data(), T * (S + 1)), T, std::span<float>(y_.data(), T * S));
+        pending_ = n;
+        return {x_.data(), T * (S + 1)};
+    }
 
+    /// The second half: the network's output for the window prepare() made (T x state_width,
+    /// normalised) -> the n generated frames, over the placeholder prepare() wrote.
+    void finish(std::span<const float> output, std::size_t n, std::span<quatd> out_rot, std::span<vec3d> out_trans) {
+        const std::size_t C = layout_.context, J = joints_, S = layout_.state_width, T = C + n + 1;
+        if (n != pending_ || output.size() != T * S || out_rot.size() != n * J || out_trans.size() != n * J)
+            throw error("pmt_transition", "finish() needs the output of the window prepare() made last (" + std::to_string(C + pending_ + 1) +
+                                              " x " + std::to_string(S) + " values)");
+        pending_ = 0;
+        const std::size_t root = map_[0];
         // Back to the skeleton: rotations of the network's joints, the root's world transform.
         for (std::size_t i = 0; i < n; ++i) {
-            float* y = &y_[(C + i) * S];
-            for (std::size_t v = 0; v < S; ++v) y[v] = y[v] * layout_.std[v] + layout_.mean[v];
+            float* st = state_.data();   // one frame, de-normalised
+            for (std::size_t v = 0; v < S; ++v) st[v] = output[(C + i) * S + v] * layout_.std[v] + layout_.mean[v];
             std::span<quatd> rot = out_rot.subspan(i * J, J);
             std::span<vec3d> trans = out_trans.subspan(i * J, J);
-            for (std::size_t k = 1; k < map_.size(); ++k) rot[map_[k]] = get_6d(y, k);
-            const quatd root_world = yaw_ * get_6d(y, 0);
-            const vec3d r(y[layout_.root_offset], y[layout_.root_offset + 1], y[layout_.root_offset + 2]);
+            for (std::size_t k = 1; k < map_.size(); ++k) rot[map_[k]] = get_6d(st, k);
+            const quatd root_world = yaw_ * get_6d(st, 0);
+            const vec3d r(st[layout_.root_offset], st[layout_.root_offset + 1], st[layout_.root_offset + 2]);
             const vec3d root_pos = yaw_ * r + origin_;
             // The root joint's ancestors in the skeleton (Bandai: joint_Root) keep the placeholder.
             quatd anc_rot = quatd::Identity();
@@ -280,7 +303,7 @@ public:
                 rot[root] = (anc_rot.conjugate() * root_world).normalized();
                 trans[root] = anc_rot.conjugate() * (root_pos - anc_pos);
             }
-            for (std::size_t c = 0; c < 4; ++c) contacts_[i * 4 + c] = y[layout_.contact_offset + c];
+            for (std::size_t c = 0; c < 4; ++c) contacts_[i * 4 + c] = st[layout_.contact_offset + c];
         }
         contact_count_ = n;
     }
@@ -300,8 +323,8 @@ private:
     std::array<std::size_t, 4> contact_{};
     std::vector<quatd> grot_;
     std::vector<vec3d> gpos_;
-    std::vector<float> x_, y_, contacts_;
-    std::size_t contact_count_ = 0, tokens_ = 0;
+    std::vector<float> x_, y_, state_, contacts_;
+    std::size_t contact_count_ = 0, tokens_ = 0, pending_ = 0;
     vec3d origin_ = vec3d::Zero();
     quatd yaw_ = quatd::Identity();
 
