@@ -18,3 +18,5 @@ s2m_add_benchmark(bench_retrieve)
 s2m_add_benchmark(bench_nn)
 # Eigen 3.4's AVX-512 transposes trip GCC 12's -Wmaybe-uninitialized (_mm512_undefined_ps).
 target_compile_options(bench_nn PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+s2m_add_benchmark(bench_blend)
+target_compile_options(bench_blend PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
