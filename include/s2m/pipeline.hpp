@@ -21,6 +21,7 @@
 #include <s2m/schedule/scheduler.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <concepts>
 #include <functional>
 #include <limits>
@@ -61,59 +62,108 @@ struct generation_result {
 /// Progress: frames made so far and the total; called every `progress_every` frames and at the end.
 using progress_callback = std::function<void(std::size_t done, std::size_t total)>;
 
-/// Plays a plan into a sink; one motion_stream, the quality measured on the way.
+/// Plays a plan into a sink step by step; one motion_stream, the quality measured on the way.
+/// step(sink) hands frames to the sink until the motion is done (true) or, with pmt and no
+/// blender, transitions wait (false): answer stream().pending() with stream().complete() (later,
+/// asynchronously: onnxruntime-web in the browser) and step again. The frames, segments and result
+/// are those generate_motion() gives with the same answers.
+class motion_generation {
+public:
+    motion_generation(const motion_database& db, const story_plan& plan, const pipeline_options& o,
+                      const arrival_options& ao = {}, const transition_blender& blender = {})
+        : stream_(db, plan, o), quality_(quality_joints::for_skeleton(db.skel), stream_.frame_time()), ao_(ao),
+          hips_(quality_joints::for_skeleton(db.skel).hips) {
+        if (blender) stream_.set_blender(blender);
+        // Arrival windows, in timeline order (arrivals only grow, so one cursor walks them).
+        for (const auto& a : plan.timeline.actions()) {
+            if (!a.target) continue;
+            const auto f0 = std::size_t(std::llround(a.t_arrive / stream_.frame_time()));
+            const auto f1 = std::size_t(std::llround((a.t_arrive + ao.window) / stream_.frame_time()));
+            windows_.push_back({f0, f1, vec2d(a.target->x, a.target->z)});
+            r_.arrivals.push_back({a.index, f0, std::numeric_limits<double>::infinity(), false});
+        }
+    }
+
+    motion_stream& stream() noexcept { return stream_; }
+    /// Every frame and the last segment went to the sink.
+    bool done() const noexcept { return finished_; }
+
+    /// Frames to the sink until done (true) or transitions wait for answers (false).
+    template <motion_sink Sink> bool step(Sink& sink, const progress_callback& progress = {}, std::size_t progress_every = 30) {
+        using clock = std::chrono::steady_clock;
+        if (finished_) return true;
+        const auto t0 = clock::now();
+        double sink_s = 0;
+        bool waiting = false;
+        while (!stream_.done()) {
+            const stream_frame* fp = stream_.try_next();
+            if (!fp) {
+                waiting = true;
+                break;
+            }
+            const stream_frame& f = *fp;
+            quality_.add(f.positions, &f.planned);
+            while (first_open_ < windows_.size() && windows_[first_open_].last < f.index) ++first_open_;
+            for (std::size_t w = first_open_; w < windows_.size() && windows_[w].first <= f.index; ++w) {
+                if (f.index > windows_[w].last) continue;
+                const vec3d& h = f.positions[hips_];
+                const double d = std::hypot(h.x() - windows_[w].target.x(), h.z() - windows_[w].target.y());
+                if (d < r_.arrivals[w].distance) r_.arrivals[w].distance = d, r_.arrivals[w].frame = f.index;
+            }
+            const auto s0 = clock::now();
+            if (f.closed) sink.segment(*f.closed);
+            sink.frame(f);
+            sink_s += std::chrono::duration<double>(clock::now() - s0).count();
+            if (progress && (f.index + 1) % progress_every == 0) progress(f.index + 1, stream_.frame_count());
+        }
+        if (!waiting) {
+            if (stream_.frame_count() > 0) {
+                const auto s0 = clock::now();
+                sink.segment(stream_.finish_segment());
+                sink_s += std::chrono::duration<double>(clock::now() - s0).count();
+            }
+            if (progress) progress(stream_.frame_count(), stream_.frame_count());
+            finished_ = true;
+        }
+        const double total = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+        r_.sink_ms += sink_s * 1e3;
+        r_.retrieval_ms += total - sink_s * 1e3;
+        return finished_;
+    }
+
+    /// The result, once done(): retrieval_ms and sink_ms are the time spent in step() (not the
+    /// time an outside network took between steps).
+    generation_result result() const {
+        if (!finished_) throw error("motion_generation", "result() before the last frame");
+        generation_result r = r_;
+        r.quality = quality_.result();
+        for (auto& a : r.arrivals) a.reached = a.distance <= ao_.tolerance;
+        r.frame_count = stream_.frame_count();
+        return r;
+    }
+
+private:
+    struct window { std::size_t first, last; vec2d target; };
+    motion_stream stream_;
+    quality_accumulator quality_;
+    arrival_options ao_;
+    std::size_t hips_;
+    std::vector<window> windows_;
+    std::size_t first_open_ = 0;
+    generation_result r_;
+    bool finished_ = false;
+};
+
+/// Plays a plan into a sink; one motion_stream, the quality measured on the way. With pmt a
+/// blender must be given (else motion_generation answers the transitions stepwise).
 template <motion_sink Sink>
 generation_result generate_motion(const motion_database& db, const story_plan& plan, const pipeline_options& o,
                                   Sink& sink, const progress_callback& progress = {}, std::size_t progress_every = 30,
                                   const arrival_options& ao = {}, const transition_blender& blender = {}) {
-    using clock = std::chrono::steady_clock;
-    generation_result r;
-    motion_stream stream(db, plan, o);
-    if (blender) stream.set_blender(blender);
-    quality_accumulator quality(quality_joints::for_skeleton(db.skel), stream.frame_time());
-    // Arrival windows, in timeline order (arrivals only grow, so one cursor walks them).
-    struct window { std::size_t first, last; vec2d target; };
-    std::vector<window> windows;
-    for (const auto& a : plan.timeline.actions()) {
-        if (!a.target) continue;
-        const auto f0 = std::size_t(std::llround(a.t_arrive / stream.frame_time()));
-        const auto f1 = std::size_t(std::llround((a.t_arrive + ao.window) / stream.frame_time()));
-        windows.push_back({f0, f1, vec2d(a.target->x, a.target->z)});
-        r.arrivals.push_back({a.index, f0, std::numeric_limits<double>::infinity(), false});
-    }
-    const std::size_t hips = quality_joints::for_skeleton(db.skel).hips;
-    std::size_t first_open = 0;
-    double sink_s = 0;
-    const auto t0 = clock::now();
-    while (!stream.done()) {
-        const stream_frame& f = stream.next();
-        quality.add(f.positions, &f.planned);
-        while (first_open < windows.size() && windows[first_open].last < f.index) ++first_open;
-        for (std::size_t w = first_open; w < windows.size() && windows[w].first <= f.index; ++w) {
-            if (f.index > windows[w].last) continue;
-            const vec3d& h = f.positions[hips];
-            const double d = std::hypot(h.x() - windows[w].target.x(), h.z() - windows[w].target.y());
-            if (d < r.arrivals[w].distance) r.arrivals[w].distance = d, r.arrivals[w].frame = f.index;
-        }
-        const auto s0 = clock::now();
-        if (f.closed) sink.segment(*f.closed);
-        sink.frame(f);
-        sink_s += std::chrono::duration<double>(clock::now() - s0).count();
-        if (progress && (f.index + 1) % progress_every == 0) progress(f.index + 1, stream.frame_count());
-    }
-    if (stream.frame_count() > 0) {
-        const auto s0 = clock::now();
-        sink.segment(stream.finish_segment());
-        sink_s += std::chrono::duration<double>(clock::now() - s0).count();
-    }
-    if (progress) progress(stream.frame_count(), stream.frame_count());
-    const double total = std::chrono::duration<double, std::milli>(clock::now() - t0).count();
-    r.quality = quality.result();
-    for (auto& a : r.arrivals) a.reached = a.distance <= ao.tolerance;
-    r.frame_count = stream.frame_count();
-    r.sink_ms = sink_s * 1e3;
-    r.retrieval_ms = total - r.sink_ms;
-    return r;
+    motion_generation g(db, plan, o, ao, blender);
+    if (!g.step(sink, progress, progress_every))
+        throw error("motion_stream", "transitions wait for answers: set_blender() or use try_next()");
+    return g.result();
 }
 
 /// The stages bound together: a database (with what planning derives from it), a scheduler and a

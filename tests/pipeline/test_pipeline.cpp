@@ -168,3 +168,62 @@ TEST_CASE("pipeline: an empty schedule makes no frames, pmt without a blender is
     motion_stream s(fx.db, walk, pmt);
     CHECK_THROWS_AS(([&] { while (!s.done()) s.next(); })(), s2m::error);
 }
+
+TEST_CASE("pipeline: motion_generation answered stepwise gives what generate_motion gives with the blender") {
+    auto& fx = shared();
+    const story_pipeline pipe(fx.db, fx.lex, fx.rules, fx.match);
+    pipeline_options o;
+    o.blend = blend_method::pmt;
+    const auto plan = pipe.plan_schedule(
+        parse_schedule(R"({"actions": [{"text": "walk", "location": "lake"}, {"text": "bow"}, {"text": "run", "location": "fountain"}]})"),
+        default_scene(), o);
+    // A random-weight network with the real state layout (tests/fixtures/nn, make_transition_fixture.py).
+    pmt_transition net(nn::safetensors::load(test::fixture("nn/pmt_layout.safetensors")), fx.db.skel);
+    keeping_sink at_once;
+    const auto r = generate_motion(fx.db, plan, o, at_once, {}, 30, arrival_options{}, pmt_blender(net));
+
+    keeping_sink stepwise;
+    motion_generation g(fx.db, plan, o);
+    std::size_t waits = 0, answered = 0;
+    while (!g.step(stepwise)) {
+        ++waits;
+        const auto waiting = g.stream().pending();
+        REQUIRE(!waiting.empty());
+        for (const auto& q : waiting) {   // prepare -> the network elsewhere -> finish, as the browser does
+            const auto w = g.stream().window(q);
+            std::vector<quatd> rot(q.length * fx.db.joint_count());
+            std::vector<vec3d> tr(q.length * fx.db.joint_count());
+            const auto x = net.prepare(w.rotations, w.translations, q.length, rot, tr);
+            const std::size_t tokens = q.window_frames(), width = net.layout().state_width;
+            std::vector<float> y(tokens * width);
+            net.network().forward(x, tokens, y);
+            net.finish(y, q.length, rot, tr);
+            g.stream().complete(q.id, rot, tr);
+            ++answered;
+        }
+    }
+    CHECK(g.done());
+    CHECK(waits > 0);
+    CHECK(answered > 0);
+    CHECK_THROWS_AS(motion_generation(fx.db, plan, o).result(), s2m::error);
+    const auto s = g.result();
+    REQUIRE(stepwise.motion.frame_count() == at_once.motion.frame_count());
+    CHECK(stepwise.motion.rotations == at_once.motion.rotations);
+    CHECK(stepwise.motion.translations == at_once.motion.translations);
+    REQUIRE(stepwise.segments.size() == at_once.segments.size());
+    std::size_t transitions = 0;
+    for (std::size_t i = 0; i < stepwise.segments.size(); ++i) {
+        CHECK(stepwise.segments[i].start_frame == at_once.segments[i].start_frame);
+        CHECK(stepwise.segments[i].source == at_once.segments[i].source);
+        transitions += stepwise.segments[i].source == std::string_view("transition");
+    }
+    CHECK(transitions == answered);
+    CHECK(s.frame_count == r.frame_count);
+    CHECK(s.quality.trajectory_error == r.quality.trajectory_error);
+    CHECK(s.quality.joint_jump == r.quality.joint_jump);
+    REQUIRE(s.arrivals.size() == r.arrivals.size());
+    for (std::size_t i = 0; i < s.arrivals.size(); ++i) {
+        CHECK(s.arrivals[i].distance == r.arrivals[i].distance);
+        CHECK(s.arrivals[i].reached == r.arrivals[i].reached);
+    }
+}
