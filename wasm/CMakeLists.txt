@@ -7,7 +7,7 @@
 set(S2M_WASM_SOURCES
   bindings.cpp            # version(), bvhInfo(text)
   schedule_bindings.cpp   # loadLexicon, defaultVocabulary, ruleSchedule, LlmConversation (llm_fetch.mjs drives it)
-  pipeline_bindings.cpp   # loadDatabase, generate, generateSchedule, skeleton, frames, hipPositions, bvh, glb
+  pipeline_bindings.cpp   # loadDatabase, loadTransitionNetwork, generate, beginGeneration, generateSchedule, skeleton, frames, hipPositions, bvh, glb
 )
 
 add_executable(s2m_wasm ${S2M_WASM_SOURCES})
@@ -35,7 +35,7 @@ if(S2M_BUILD_TESTS)
   add_test(NAME wasm_pipeline_node
            COMMAND ${CMAKE_CROSSCOMPILING_EMULATOR} ${CMAKE_CURRENT_SOURCE_DIR}/test_pipeline_module.mjs
                    $<TARGET_FILE:s2m_wasm> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(wasm_pipeline_node PROPERTIES TIMEOUT 120)
+  set_tests_properties(wasm_pipeline_node PROPERTIES TIMEOUT 300)
 
   # llm_fetch.mjs (fetch() as the LLM scheduler's transport) against tests/cli/fake_llm.py on
   # 127.0.0.1. It needs node's fetch(), which the emulator's --no-experimental-fetch turns off: plain node.

@@ -22,7 +22,7 @@ for tool in emcmake emcc node; do
   command -v "$tool" >/dev/null || { echo "50-wasm: $tool not found (scripts/setup.sh installs it)" >&2; exit 1; }
 done
 
-build=build-wasm
+build=${S2M_WASM_BUILD_DIR:-build-wasm}   # prepare-wasm.mjs passes its S2M_WASM_BUILD_DIR
 overlay=$(scripts/emscripten-overlay.sh "$build/overlay")
 
 # node 20 rejects the flag Emscripten's default emulator command adds, and its global fetch()
