@@ -17,6 +17,24 @@
 using namespace s2m;
 
 namespace {
+/// The built-in story planned on the built-in database (loaded once for the suite).
+struct default_story_plan {
+    motion_database db = load_database_file(test::repo_data("default.s2mdb"));
+    lexicon lex = lexicon::load(test::repo_data("lexicon.s2mlex"));
+    story_plan plan = [this] {
+        std::vector<std::string> vocabulary;
+        for (const auto& entry : bandai::content_meanings) vocabulary.emplace_back(entry.second);
+        const schedule::rule_scheduler rules(lex, vocabulary);
+        const lexical_encoder enc(lex);
+        const text_matcher match(enc, db);
+        return story_planner(db, lex).plan(rules.schedule(schedule::default_story, default_scene()), default_scene(), match);
+    }();
+    static const default_story_plan& shared() {
+        static const default_story_plan f;
+        return f;
+    }
+};
+
 /// One joint whose translation x is the frame index; cuts where asked.
 void push_frame(transition_queue& q, std::size_t f, const std::set<std::size_t>& cuts) {
     const quatd r = quatd::Identity();
@@ -129,15 +147,9 @@ TEST_CASE("transition queue: bad answers are errors") {
 }
 
 TEST_CASE("motion stream: slerp transitions replace only the cuts, answered in next() or later through try_next()") {
-    const motion_database db = load_database_file(test::repo_data("default.s2mdb"));
-    const lexicon lex = lexicon::load(test::repo_data("lexicon.s2mlex"));
-    std::vector<std::string> vocabulary;
-    for (const auto& [content, meaning] : bandai::content_meanings) vocabulary.emplace_back(meaning);
-    const schedule::rule_scheduler rules(lex, vocabulary);
-    const lexical_encoder enc(lex);
-    const text_matcher match(enc, db);
-    const story_planner planner(db, lex);
-    const auto plan = planner.plan(rules.schedule(schedule::default_story, default_scene()), default_scene(), match);
+    const default_story_plan& fx = default_story_plan::shared();
+    const motion_database& db = fx.db;
+    const story_plan& plan = fx.plan;
 
     auto collect = [&](blend_method b, bool async) {
         pipeline_options o;
@@ -186,15 +198,9 @@ TEST_CASE("motion stream: slerp transitions replace only the cuts, answered in n
 }
 
 TEST_CASE("motion stream: the network's transitions fill the same gaps, the same whether answered at once or late") {
-    const motion_database db = load_database_file(test::repo_data("default.s2mdb"));
-    const lexicon lex = lexicon::load(test::repo_data("lexicon.s2mlex"));
-    std::vector<std::string> vocabulary;
-    for (const auto& [content, meaning] : bandai::content_meanings) vocabulary.emplace_back(meaning);
-    const schedule::rule_scheduler rules(lex, vocabulary);
-    const lexical_encoder enc(lex);
-    const text_matcher match(enc, db);
-    const story_planner planner(db, lex);
-    const auto plan = planner.plan(rules.schedule(schedule::default_story, default_scene()), default_scene(), match);
+    const default_story_plan& fx = default_story_plan::shared();
+    const motion_database& db = fx.db;
+    const story_plan& plan = fx.plan;
     // A random-weight network with the real state layout (tests/fixtures/nn, make_transition_fixture.py).
     pmt_transition net(nn::safetensors::load(test::fixture("nn/pmt_layout.safetensors")), db.skel);
 
