@@ -3,7 +3,8 @@
 // It is copied from the WebAssembly build, build-wasm/wasm/ (or $S2M_WASM_BUILD_DIR/wasm/). When the
 // module is not there, or S2M_WASM_REBUILD=1, it is built first with
 // `scripts/stages/50-wasm.sh --module-only` (configure + build of that one target, no tests).
-// The data the page loads (data/lexicon.s2mlex, data/default.s2mdb, data/default_scene.json) and the
+// The data the page loads (data/lexicon.s2mlex, data/default.s2mdb, data/default_scene.json, the
+// transition network data/pmt.safetensors and its ONNX export data/pmt.onnx) and the
 // LLM scheduler's fetch() driver (wasm/llm_fetch.mjs) are copied there too, so that Vite emits them
 // as static assets (never committed copies).
 // Run by `npm run build` and `npm run dev` (their pre-scripts).
@@ -42,7 +43,14 @@ mkdirSync(to, { recursive: true });
 for (const f of files) copyFileSync(join(from, f), join(to, f));
 console.log(`prepare-wasm: ${files.join(' + ')} -> ${relative(root, to)}/`);
 
-const extras = ['data/lexicon.s2mlex', 'data/default.s2mdb', 'data/default_scene.json', 'wasm/llm_fetch.mjs'];
+const extras = [
+  'data/lexicon.s2mlex',
+  'data/default.s2mdb',
+  'data/default_scene.json',
+  'data/pmt.safetensors',
+  'data/pmt.onnx',
+  'wasm/llm_fetch.mjs',
+];
 for (const rel of extras) {
   const src = join(root, rel);
   if (!existsSync(src)) {

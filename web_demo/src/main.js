@@ -2,7 +2,7 @@
 // view (viewer.js), play/pause and the scrub slider, the actions' timeline, the downloads and the
 // BVH panel. Once loaded it generates the default story, so the character moves right away.
 import './style.css';
-import { defaultSceneText, installApi } from './s2m.js';
+import { BLENDS, defaultSceneText, installApi } from './s2m.js';
 import { mountBvhPanel } from './bvh-panel.js';
 import { Viewer } from './viewer.js';
 import { DEFAULT_STORY } from './default-story.js';
@@ -28,6 +28,10 @@ const sceneArg = () => {
 };
 const viewer = new Viewer($('view'));
 s2m.attachView(viewer);
+// window.s2m.setBlend(name) moves the page's blending setting.
+s2m.onBlend((name) => {
+  $('blend').value = name;
+});
 s2m.useSettings(() => {
   const url = $('llm-url').value.trim();
   return {
@@ -130,7 +134,8 @@ async function generateFromPage() {
   try {
     const r = await s2m.generate($('story').value, sceneArg());
     const secs = (r.frameCount / r.fps).toFixed(1);
-    $('gen-time').textContent = `${r.frameCount} frames (${secs} s of motion) generated in ${r.ms.toFixed(0)} ms`;
+    $('gen-time').textContent =
+      `${r.frameCount} frames (${secs} s of motion) generated in ${r.ms.toFixed(0)} ms, ${BLENDS[r.blend] ?? r.blend}`;
     setStatus('ready', 'ready');
   } catch (e) {
     $('gen-error').textContent = String(e?.message ?? e);
