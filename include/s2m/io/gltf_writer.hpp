@@ -365,55 +365,24 @@ struct memory_sink {
     }
 };
 
-/// A seek to a 64-bit offset; where `long` is 32 bits (wasm32) files stay under 2 GiB.
-inline int seek(std::FILE* f, std::uint64_t offset) {
-#if defined(_WIN32)
-    return _fseeki64(f, static_cast<long long>(offset), SEEK_SET);
-#else
-    return offset > std::uint64_t(LONG_MAX) ? -1 : std::fseek(f, static_cast<long>(offset), SEEK_SET);
-#endif
-}
-
-/// The output file under a temporary name beside `path`; commit() renames it, and a sink that was not
-/// committed removes it.
+/// The output file under a temporary name beside `path` (io::atomic_output): commit() renames it, and
+/// a sink that was not committed removes it. Writes may seek (the header is written last).
 class file_sink {
 public:
-    explicit file_sink(const std::filesystem::path& path) : path_(path), tmp_(io::temporary_path_for(path)) {
-        f_ = std::fopen(tmp_.string().c_str(), "wb");
-        if (!f_) throw error(path_.string(), std::string("cannot write: ") + std::strerror(errno));
-    }
-    ~file_sink() {
-        if (f_) std::fclose(f_);
-        if (!committed_) {
-            std::error_code ignore;
-            std::filesystem::remove(tmp_, ignore);
-        }
-    }
-    file_sink(const file_sink&) = delete;
-    file_sink& operator=(const file_sink&) = delete;
+    explicit file_sink(const std::filesystem::path& path) : out_(path) {}
 
     void write_at(std::uint64_t offset, const void* data, std::size_t bytes) {
-        if (offset != pos_ && seek(f_, offset) != 0) fail("seek failed");
-        if (std::fwrite(data, 1, bytes, f_) != bytes) fail("write failed (disk full?)");
+        std::ostream& s = out_.stream();
+        if (offset != pos_ && !s.seekp(std::streamoff(offset))) throw error(out_.path().string(), "seek failed");
+        s.write(static_cast<const char*>(data), std::streamsize(bytes));
+        out_.check();
         pos_ = offset + bytes;
     }
-    void commit() {
-        const bool bad = std::fflush(f_) != 0 || std::ferror(f_);
-        const bool closed = std::fclose(f_) == 0;
-        f_ = nullptr;
-        if (bad || !closed) fail("write failed (disk full?)");
-        std::error_code ec;
-        std::filesystem::rename(tmp_, path_, ec);
-        if (ec) throw error(path_.string(), "cannot write: " + ec.message());
-        committed_ = true;
-    }
+    void commit() { out_.commit(); }
 
 private:
-    std::filesystem::path path_, tmp_;
-    std::FILE* f_ = nullptr;
+    io::atomic_output out_;
     std::uint64_t pos_ = 0;
-    bool committed_ = false;
-    [[noreturn]] void fail(const char* what) { throw error(path_.string(), what); }
 };
 
 template <class T> struct clip_source {
