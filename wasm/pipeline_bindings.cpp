@@ -42,8 +42,8 @@
 #include <s2m/core/forward_kinematics.hpp>
 #include <s2m/db/bvh_export.hpp>
 #include <s2m/db/database_file.hpp>
+#include <s2m/db/gltf_export.hpp>
 #include <s2m/io/bvh_writer.hpp>
-#include <s2m/io/gltf_writer.hpp>
 #include <s2m/io/scene.hpp>
 #include <s2m/io/schedule.hpp>
 #include <s2m/nn/safetensors.hpp>
@@ -502,14 +502,7 @@ std::string bvh_text() {
 val glb_bytes() {
     auto& st = state();
     if (!st.db || st.last.frame_count() == 0) return val::global("Uint8Array").new_(0);
-    s2m::gltf::write_options go;
-    go.copyright = "motion: Bandai Namco Research Motion Dataset, CC BY-NC 4.0";
-    std::vector<std::size_t> translated(st.db->translated_joints.begin(), st.db->translated_joints.end());
-    for (std::size_t j = 0; j < st.db->joint_count(); ++j)
-        if (st.db->skel.parents[j] < 0 && std::find(translated.begin(), translated.end(), j) == translated.end()) translated.push_back(j);
-    std::sort(translated.begin(), translated.end());
-    go.translated_joints = translated;
-    const std::vector<std::byte> bytes = s2m::gltf::write_glb(st.db->skel, st.last, go);
+    const std::vector<std::byte> bytes = s2m::gltf::write_glb(st.db->skel, st.last, s2m::gltf_export_options(*st.db));
     return val::global("Uint8Array")
         .new_(emscripten::typed_memory_view(bytes.size(), reinterpret_cast<const unsigned char*>(bytes.data())))
         .call<val>("slice");

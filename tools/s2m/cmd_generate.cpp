@@ -15,6 +15,7 @@
 #include <s2m/db/bandai_labels.hpp>
 #include <s2m/db/bvh_export.hpp>
 #include <s2m/db/database_file.hpp>
+#include <s2m/db/gltf_export.hpp>
 #include <s2m/io/bvh_writer.hpp>
 #include <s2m/io/file.hpp>
 #include <s2m/io/gltf_writer.hpp>
@@ -91,15 +92,7 @@ public:
             bvh_->stream() << line_;
         }
         if (glb_path) {
-            gltf::write_options go;
-            go.copyright = "motion: Bandai Namco Research Motion Dataset, CC BY-NC 4.0";
-            go.translated_joints.emplace(db.translated_joints.begin(), db.translated_joints.end());
-            for (std::size_t j = 0; j < db.joint_count(); ++j)
-                if (db.skel.parents[j] < 0 && std::find(go.translated_joints->begin(), go.translated_joints->end(), j) ==
-                                                  go.translated_joints->end())
-                    go.translated_joints->push_back(j);
-            std::sort(go.translated_joints->begin(), go.translated_joints->end());
-            glb_.emplace(db.skel, plan.frame_time, go);
+            glb_.emplace(db.skel, plan.frame_time, gltf_export_options(db));
         }
         if (report_path) {
             report_file_.emplace(*report_path);
