@@ -78,6 +78,7 @@ def main():
     ap.add_argument("--stories", default="tests/fixtures/pipeline_stories/stories.json")
     ap.add_argument("--out", default="build/eval/stories")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--blend", default="inertial", help="s2m generate --blend (inertial, none, slerp, pmt)")
     a = ap.parse_args()
     stories = json.load(open(a.stories))
     base = os.path.dirname(os.path.abspath(a.stories))
@@ -86,7 +87,7 @@ def main():
     with open(batch, "w") as f:
         for s in stories:
             f.write(json.dumps({"id": s["id"], "story": s["story"], "scene": os.path.join(base, s["scene"]), "seed": a.seed}) + "\n")
-    r = subprocess.run([a.s2m, "generate", "--quiet", "--batch", batch, "--out-dir", a.out, "--no-gltf"],
+    r = subprocess.run([a.s2m, "generate", "--quiet", "--batch", batch, "--out-dir", a.out, "--no-gltf", "--blend", a.blend],
                        capture_output=True, text=True)
     if r.returncode != 0:
         sys.stderr.write(r.stderr)

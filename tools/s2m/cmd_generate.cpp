@@ -226,11 +226,20 @@ public:
         if (plan.frame_count == 0) throw s2m::error(schedule_text ? schedule_name : story_name, "nothing to animate (no actions)");
         output_files out(db_, plan, po, bvh, glb, report);
         progress_bar bar{progress, label};
-        const generation_result r = pipe_.generate(plan, po, out, std::ref(bar), pmt_ ? pmt_blender(*pmt_) : transition_blender{});
+        double blend_ms = 0;   // the network's share, reported as timing_ms.blend
+        transition_blender blender;
+        if (pmt_)
+            blender = [&blend_ms, inner = pmt_blender(*pmt_)](const transition_window& w, std::span<quatd> rot, std::span<vec3d> trans) {
+                const auto t0 = clock_type::now();
+                inner(w, rot, trans);
+                blend_ms += std::chrono::duration<double, std::milli>(clock_type::now() - t0).count();
+            };
+        const generation_result r = pipe_.generate(plan, po, out, std::ref(bar), blender);
         generation_timing t;
         t.schedule = plan.timing.schedule;
         t.path = plan.timing.path;
-        t.retrieval = plan.timing.candidates + r.retrieval_ms;
+        t.retrieval = plan.timing.candidates + r.retrieval_ms - blend_ms;
+        t.blend = blend_ms;
         t.write = r.sink_ms;
         out.commit(r, t, start);
     }

@@ -21,6 +21,7 @@
 // the browser's onnxruntime-web does) and call it again. Generated frames form "transition" segments.
 #pragma once
 
+#include <s2m/blend/foot_lock.hpp>
 #include <s2m/blend/pmt_transition.hpp>
 #include <s2m/blend/slerp_transition.hpp>
 #include <s2m/core/forward_kinematics.hpp>
@@ -89,6 +90,9 @@ public:
           blend_(o.blend), queue_(db.joint_count(), to), pose_(db.joint_count()), out_pose_(db.joint_count()),
           global_rot_(db.joint_count()), positions_(db.joint_count()) {
         if (o.blend == blend_method::slerp) blender_ = slerp_blender;
+        // The queue's frames get a foot locker of their own: a blender's transition moves the body
+        // without knowing where the feet stand (the matcher's locker ran before the queue).
+        if (external() && o.matching.foot_lock) transition_lock_.emplace(db.skel, foot_lock_legs::for_skeleton(db.skel));
     }
 
     std::size_t frame_count() const noexcept { return player_.frame_count(); }
@@ -150,6 +154,7 @@ private:
     transition_queue queue_;
     transition_blender blender_;
     pose<double> pose_, out_pose_;
+    std::optional<foot_locker> transition_lock_;
     std::vector<quatd> global_rot_;
     std::vector<vec3d> positions_;
     std::vector<quatd> gen_rot_;
@@ -186,6 +191,8 @@ private:
         std::copy(p.rotations.begin(), p.rotations.end(), out_pose_.rotations.begin());
         std::copy(p.translations.begin(), p.translations.end(), out_pose_.translations.begin());
         queue_.pop();
+        // Toes under the floor height hold where they landed (the locker's height rule: no contact bits).
+        if (transition_lock_) transition_lock_->apply(out_pose_, {false, false}, mm_.frame_time());
         return emit(out_pose_, q.info, q.generated, q.request);
     }
 
