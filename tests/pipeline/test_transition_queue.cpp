@@ -35,6 +35,41 @@ struct default_story_plan {
     }
 };
 
+/// Plays `plan` with blend `b` and collects each frame's Hips and whether it was generated. With
+/// `late`, no blender is set: waiting transitions are answered in batches by `answer` through
+/// pending()/window()/complete(), as an asynchronous caller would (`waits` counts the pauses);
+/// otherwise the stream answers them itself (set_blender(answer), when given).
+struct streamed {
+    std::vector<vec3d> hips;
+    std::vector<bool> generated;
+    std::size_t waits = 0;
+};
+streamed stream_hips(const motion_database& db, const story_plan& plan, blend_method b, bool late, const transition_blender& answer) {
+    pipeline_options o;
+    o.blend = b;
+    motion_stream s(db, plan, o);
+    if (late) s.set_blender({});
+    else if (answer) s.set_blender(answer);
+    streamed out;
+    while (!s.done()) {
+        const stream_frame* f = late ? s.try_next() : &s.next();
+        if (!f) {
+            ++out.waits;
+            for (const auto& r : s.pending()) {
+                const auto w = s.window(r);
+                std::vector<quatd> rot(r.length * db.joint_count());
+                std::vector<vec3d> tr(r.length * db.joint_count());
+                answer(w, rot, tr);
+                s.complete(r.id, rot, tr);
+            }
+            continue;
+        }
+        out.hips.push_back(f->world_pose->translations[db.root.joint]);
+        out.generated.push_back(s.finish_segment().source == std::string_view("transition"));   // this frame's segment
+    }
+    return out;
+}
+
 /// One joint whose translation x is the frame index; cuts where asked.
 void push_frame(transition_queue& q, std::size_t f, const std::set<std::size_t>& cuts) {
     const quatd r = quatd::Identity();
@@ -151,36 +186,15 @@ TEST_CASE("motion stream: slerp transitions replace only the cuts, answered in n
     const motion_database& db = fx.db;
     const story_plan& plan = fx.plan;
 
-    auto collect = [&](blend_method b, bool async) {
-        pipeline_options o;
-        o.blend = b;
-        motion_stream s(db, plan, o);
-        if (async) s.set_blender({});
-        std::vector<vec3d> hips;
-        std::vector<bool> generated;
-        std::size_t waits = 0;
-        while (!s.done()) {
-            const stream_frame* f = async ? s.try_next() : &s.next();
-            if (!f) {
-                ++waits;
-                for (const auto& r : s.pending()) {   // answer the batch, as an asynchronous caller would
-                    const auto w = s.window(r);
-                    std::vector<quatd> rot(r.length * db.joint_count());
-                    std::vector<vec3d> tr(r.length * db.joint_count());
-                    slerp_blender(w, rot, tr);
-                    s.complete(r.id, rot, tr);
-                }
-                continue;
-            }
-            hips.push_back(f->world_pose->translations[db.root.joint]);
-            generated.push_back(s.finish_segment().source == std::string_view("transition"));   // this frame's segment
-        }
-        if (async) CHECK(waits > 0);
-        return std::pair{hips, generated};
-    };
-    const auto [cut_hips, cut_gen] = collect(blend_method::none, false);
-    const auto [slerp_hips, slerp_gen] = collect(blend_method::slerp, false);
-    const auto [async_hips, async_gen] = collect(blend_method::slerp, true);
+    const transition_blender slerp = slerp_blender;
+    const streamed cut = stream_hips(db, plan, blend_method::none, false, {});
+    const streamed at_once = stream_hips(db, plan, blend_method::slerp, false, {});
+    const streamed late = stream_hips(db, plan, blend_method::slerp, true, slerp);
+    CHECK(late.waits > 0);
+    const auto& cut_hips = cut.hips;
+    const auto& slerp_hips = at_once.hips;
+    const auto& slerp_gen = at_once.generated;
+    const auto& async_hips = late.hips;
     REQUIRE(cut_hips.size() == plan.frame_count);
     REQUIRE(slerp_hips.size() == plan.frame_count);
     CHECK(async_hips == slerp_hips);
@@ -204,34 +218,15 @@ TEST_CASE("motion stream: the network's transitions fill the same gaps, the same
     // A random-weight network with the real state layout (tests/fixtures/nn, make_transition_fixture.py).
     pmt_transition net(nn::safetensors::load(test::fixture("nn/pmt_layout.safetensors")), db.skel);
 
-    auto collect = [&](blend_method b, bool late) {
-        pipeline_options o;
-        o.blend = b;
-        motion_stream s(db, plan, o);
-        if (b == blend_method::pmt && !late) s.set_blender(pmt_blender(net));
-        const transition_blender answer = pmt_blender(net);
-        std::vector<vec3d> hips;
-        std::vector<bool> generated;
-        while (!s.done()) {
-            const stream_frame* f = late ? s.try_next() : &s.next();
-            if (!f) {
-                for (const auto& r : s.pending()) {
-                    const auto w = s.window(r);
-                    std::vector<quatd> rot(r.length * db.joint_count());
-                    std::vector<vec3d> tr(r.length * db.joint_count());
-                    answer(w, rot, tr);
-                    s.complete(r.id, rot, tr);
-                }
-                continue;
-            }
-            hips.push_back(f->world_pose->translations[db.root.joint]);
-            generated.push_back(s.finish_segment().source == std::string_view("transition"));
-        }
-        return std::pair{hips, generated};
-    };
-    const auto [slerp_hips, slerp_gen] = collect(blend_method::slerp, false);
-    const auto [pmt_hips, pmt_gen] = collect(blend_method::pmt, false);
-    const auto [late_hips, late_gen] = collect(blend_method::pmt, true);
+    const transition_blender answer = pmt_blender(net);
+    const streamed slerp = stream_hips(db, plan, blend_method::slerp, false, {});
+    const streamed at_once = stream_hips(db, plan, blend_method::pmt, false, answer);
+    const streamed late = stream_hips(db, plan, blend_method::pmt, true, answer);
+    const auto& slerp_hips = slerp.hips;
+    const auto& slerp_gen = slerp.generated;
+    const auto& pmt_hips = at_once.hips;
+    const auto& pmt_gen = at_once.generated;
+    const auto& late_hips = late.hips;
     REQUIRE(pmt_hips.size() == plan.frame_count);
     CHECK(pmt_gen == slerp_gen);
     CHECK(late_hips == pmt_hips);
