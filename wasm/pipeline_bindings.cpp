@@ -23,16 +23,21 @@
 //   Module.beginGeneration(story, scene, options)   -> {ok, error, generation}: blend "pmt" with the network
 //                                                      run outside (onnxruntime-web), stepwise. options:
 //                                                      {seed, schedule (JSON text: used instead of story),
-//                                                      tokens (pad the network's inputs to this many tokens;
-//                                                      default the network's window)}. generation:
-//     .step()          -> {ok, done, requests: [{id, tokens, length, x, kd, masks}], error}: runs the stream
-//                         until transitions wait (requests) or the motion is done. Each request's inputs
-//                         for the ONNX graph, padded to `tokens` (T real tokens first, then zeros flagged
-//                         known): x [tokens x inputWidth], kd [tokens x 2], masks [passes x tokens x tokens]
+//                                                      tokens (pad the network's inputs to this many tokens,
+//                                                      for a graph of a fixed size; 0: no padding, each
+//                                                      window its own length, for data/pmt.onnx, whose
+//                                                      token axis is dynamic; default the network's window)}.
+//                                                      generation:
+//     .step()          -> {ok, done, requests: [{id, tokens, padded, length, x, kd, masks}], error}: runs the
+//                         stream until transitions wait (requests) or the motion is done. Each request's
+//                         inputs for the ONNX graph, T = `tokens` real tokens padded to P = `padded` (zeros
+//                         flagged known after them): x [P x inputWidth], kd [P x 2], masks [passes x P x P]
 //                         (additive, -1e9 hides a key; padded keys are hidden in every pass, so the real
 //                         tokens' outputs are those of the unpadded window)
 //     .complete(id, y) -> {ok, error}: y the graph's output [>= T x stateWidth] (rows past T ignored)
 //     .reference(id)   -> Float32Array [T x stateWidth]: our kernels' output for the unpadded window (tests)
+//     .timeNetwork(id, runs) -> [ms, ...]: our kernels' forward pass alone on request id's unpadded window,
+//                         `runs` times (the in-browser benchmark, bench/browser_bench.mjs)
 //     .result()        -> once done: what generate() returns (and the last motion, as generate() keeps it)
 //     .delete()        -> frees it (embind)
 // The last motion is kept (the page plays and scrubs it); a new generate() replaces it.
@@ -274,7 +279,7 @@ public:
             tokens_ = job->net->network().max_tokens();
             if (has && !options["tokens"].isUndefined() && !options["tokens"].isNull()) {
                 const double t = options["tokens"].as<double>();
-                if (!(t >= 1 && t <= 4096)) throw s2m::error("beginGeneration", "options.tokens must be 1 to 4096");
+                if (!(t >= 0 && t <= 4096)) throw s2m::error("beginGeneration", "options.tokens must be 0 (no padding) to 4096");
                 tokens_ = std::size_t(t);
             }
             job->gen_outside_ = true;
@@ -331,6 +336,22 @@ public:
         return float_array(y.data(), y.size());
     }
 
+    val time_network(double id, double runs) {
+        auto& job = need();
+        const s2m::transition_request q = pending(id);
+        const std::size_t S = job.net->layout().state_width, T = q.window_frames();
+        const auto x = prepare(q);
+        std::vector<float> y(T * S);
+        val out = val::array();
+        const int n = runs >= 1 && runs <= 1000 ? int(runs) : 1;
+        for (int i = 0; i < n; ++i) {
+            const auto t0 = steady::now();
+            job.net->network().forward(x, T, y);
+            out.call<void>("push", ms_since(t0));
+        }
+        return out;
+    }
+
     val result() {
         return failed_result(s2m::wasm::guarded([&](val& r) {
             auto& job = need();
@@ -374,7 +395,7 @@ private:
     val inputs(const s2m::transition_request& q) {
         auto& job = need();
         auto& nw = job.net->network();
-        const std::size_t T = q.window_frames(), P = tokens_, W = nw.input_width(), S = nw.output_width();
+        const std::size_t T = q.window_frames(), P = tokens_ == 0 ? T : tokens_, W = nw.input_width(), S = nw.output_width();
         if (T > P) throw s2m::error("pmt", "a window of " + std::to_string(T) + " tokens does not fit the graph's " + std::to_string(P));
         const auto x = prepare(q);
         x_.assign(P * W, 0.f);
@@ -397,6 +418,7 @@ private:
         val o = val::object();
         o.set("id", double(q.id));
         o.set("tokens", double(T));
+        o.set("padded", double(P));
         o.set("length", double(q.length));
         o.set("x", float_array(x_.data(), x_.size()));
         o.set("kd", float_array(kd_.data(), kd_.size()));
@@ -522,6 +544,7 @@ EMSCRIPTEN_BINDINGS(s2m_pipeline) {
         .function("step", &pmt_generation::step)
         .function("complete", &pmt_generation::complete)
         .function("reference", &pmt_generation::reference)
+        .function("timeNetwork", &pmt_generation::time_network)
         .function("result", &pmt_generation::result);
     emscripten::function("skeleton", &skeleton);
     emscripten::function("frameRotations", &frame_rotations);

@@ -5,8 +5,9 @@
 // Then the transition network (data/pmt.safetensors): blend "pmt" on our kernels (generate), and
 // stepwise (beginGeneration) with the network outside: our kernels answering through reference()
 // give the same motion and report bit for bit; onnxruntime-web (web_demo/node_modules, when
-// installed) running data/pmt.onnx on the padded 81-token inputs gives the real tokens' outputs of
-// our kernels (the padding changes nothing) and the same motion within float tolerance.
+// installed) running data/pmt.onnx (its token axis dynamic) on inputs padded to 81 tokens gives the
+// real tokens' outputs of our kernels (the padding changes nothing), and on each window at its own
+// length (tokens 0, as the page runs it) the same outputs and the same motion within float tolerance.
 import { existsSync, readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -180,29 +181,36 @@ if (existsSync(ortPath)) {
   ort.env.wasm.numThreads = 1;
   const session = await ort.InferenceSession.create(readFileSync(join(repo, 'data/pmt.onnx')), { executionProviders: ['wasm'] });
   const shape = Object.fromEntries(session.inputMetadata.map((i) => [i.name, i.shape]));
-  const T = shape.x[1];
+  assert.equal(typeof shape.x[1], 'string', `data/pmt.onnx's token axis is dynamic (found ${shape.x[1]})`);
   const P = shape.masks[0];
   assert.equal(P, net.passes, 'the graph takes one mask per pass');
   let maxDiff = 0, maxRef = 0, ortMs = 0, unpaddedDiff = 0;
   const ortRun = async (q) => {
     const t = performance.now();
+    const n = q.padded;
     const out = await session.run({
-      x: new ort.Tensor('float32', q.x, [1, T, net.inputWidth]),
-      kd: new ort.Tensor('float32', q.kd, [1, T, 2]),
-      masks: new ort.Tensor('float32', q.masks, [P, 1, T, T]),
+      x: new ort.Tensor('float32', q.x, [1, n, net.inputWidth]),
+      kd: new ort.Tensor('float32', q.kd, [1, n, 2]),
+      masks: new ort.Tensor('float32', q.masks, [P, 1, n, n]),
     });
     ortMs += performance.now() - t;
     return out.y.data;
   };
-  const viaOrt = await stepwise(async (q, g) => {
-    const y = await ortRun(q);
-    const ref = g.reference(q.id);
+  const compare = (y, ref) => {
     for (let i = 0; i < ref.length; ++i) {
       maxDiff = Math.max(maxDiff, Math.abs(y[i] - ref[i]));
       maxRef = Math.max(maxRef, Math.abs(ref[i]));
     }
+  };
+  // Padded to the network's 81 tokens (what a graph of a fixed size needs): the masks hide the padding.
+  const T = net.tokens;
+  await stepwise(async (q, g) => {
+    assert.equal(q.padded, T);
+    const y = await ortRun(q);
+    compare(y, g.reference(q.id));
     if (unpaddedDiff === 0 && q.tokens < T) {
       // Without hiding the padded keys the outputs would change: the masks are what keeps them equal.
+      const ref = g.reference(q.id);
       const open = new Float32Array(q.masks);
       for (let s = 0; s < P; ++s)
         for (let i = 0; i < T; ++i) for (let j = q.tokens; j < T; ++j) open[(s * T + i) * T + j] = 0;
@@ -211,14 +219,30 @@ if (existsSync(ortPath)) {
     }
     return y;
   }, { seed: 0, tokens: T });
-  assert.ok(maxDiff < 1e-3 * Math.max(1, maxRef), `onnxruntime-web vs our kernels on the real tokens: ${maxDiff} (largest value ${maxRef})`);
   assert.ok(unpaddedDiff > 10 * maxDiff, `padded keys left visible should change the outputs (${unpaddedDiff} vs ${maxDiff})`);
+  // Unpadded (tokens 0: each window at its own length), as the page runs the dynamic graph.
+  ortMs = 0;
+  let timed = null;
+  const viaOrt = await stepwise(async (q, g) => {
+    assert.equal(q.padded, q.tokens);
+    assert.equal(q.x.length, q.tokens * net.inputWidth);
+    assert.equal(q.masks.length, P * q.tokens * q.tokens);
+    const y = await ortRun(q);
+    compare(y, g.reference(q.id));
+    if (!timed) {
+      timed = g.timeNetwork(q.id, 3);
+      assert.equal(timed.length, 3);
+      assert.ok(timed.every((t) => Number.isFinite(t) && t >= 0), `timeNetwork: ${timed}`);
+    }
+    return y;
+  }, { seed: 0, tokens: 0 });
+  assert.ok(maxDiff < 1e-3 * Math.max(1, maxRef), `onnxruntime-web vs our kernels on the real tokens: ${maxDiff} (largest value ${maxRef})`);
   near(withoutTiming(viaOrt.r.report), withoutTiming(p.report), 2e-3, 'report');
   const oHips = m.hipPositions();
   let hipDiff = 0;
   for (let i = 0; i < oHips.length; ++i) hipDiff = Math.max(hipDiff, Math.abs(oHips[i] - pHips[i]));
   assert.ok(hipDiff < 1e-3, `onnxruntime-web: Hips differ from our kernels' by up to ${hipDiff} m`);
-  ortLine = `onnxruntime-web: ${viaOrt.requests} windows (<= ${viaOrt.maxTokens} of ${T} tokens), output within ${maxDiff.toExponential(2)} ` +
+  ortLine = `onnxruntime-web: ${viaOrt.requests} windows (<= ${viaOrt.maxTokens} tokens; also padded to ${T}), output within ${maxDiff.toExponential(2)} ` +
             `of our kernels (${unpaddedDiff.toExponential(2)} with the padding visible), Hips within ${hipDiff.toExponential(2)} m, ` +
             `generation ${viaOrt.r.ms.toFixed(0)} ms (network ${ortMs.toFixed(0)} ms)`;
 }

@@ -231,9 +231,11 @@ class _Export(nn.Module):
         return self.model(x, kd, masks, passes=self.passes)
 
 
-def export_onnx(model, path, tokens=None, passes=None):
+def export_onnx(model, path, tokens=None, passes=None, dynamic_tokens=False):
     """ONNX (opset 17) with inputs x [1, T, S+1], kd [1, T, 2] and masks [P, 1, T, T] (P = passes, or
-    layers for the "layer" schedule): the window's bookkeeping stays outside the graph, as in C++."""
+    layers for the "layer" schedule): the window's bookkeeping stays outside the graph, as in C++.
+    T is fixed (tokens, default the model's window) unless dynamic_tokens: then any T up to the
+    model's window runs (a window at its own length, no padding: what the trained weights ship with)."""
     tokens = tokens or model.max_tokens
     passes = passes or model.iterations
     model.eval()
@@ -245,8 +247,10 @@ def export_onnx(model, path, tokens=None, passes=None):
     masks = model.masks_for(gen, passes)
     if masks is None:
         masks = torch.zeros(passes, 1, tokens, tokens)
+    axes = {"x": {1: "T"}, "kd": {1: "T"}, "masks": {2: "T", 3: "T"}, "y": {1: "T"}} if dynamic_tokens else None
     torch.onnx.export(_Export(model, passes), (x, kd, masks), path, opset_version=17,
-                      input_names=["x", "kd", "masks"], output_names=["y"], do_constant_folding=True)
+                      input_names=["x", "kd", "masks"], output_names=["y"], do_constant_folding=True,
+                      dynamic_axes=axes)
 
 
 def write_inputs(model, path, passes, seed):

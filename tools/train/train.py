@@ -213,7 +213,7 @@ def export(model, ckpt, path_base, onnx=False):
     out = [path_base + ".safetensors"]
     if onnx:
         passes = model.iterations
-        M.export_onnx(model, path_base + ".onnx", passes=passes)
+        M.export_onnx(model, path_base + ".onnx", passes=passes, dynamic_tokens=True)
         out.append(path_base + ".onnx")
     return out
 

@@ -57,7 +57,8 @@ export const BLENDS = {
 /**
  * onnxruntime-web's session on data/pmt.onnx: the wasm backend, single-threaded (no COOP/COEP
  * headers needed), its .wasm served by this site (nothing is fetched from elsewhere).
- * Resolves to {ort, session, tokens, passes, inputWidth}.
+ * Resolves to {ort, session, tokens, passes, inputWidth}: tokens is the graph's fixed token count, or 0
+ * when its token axis is dynamic (data/pmt.onnx: each window runs at its own length, unpadded).
  */
 async function createOrtSession(onnxBytes) {
   const ort = await import('onnxruntime-web/wasm');
@@ -66,13 +67,15 @@ async function createOrtSession(onnxBytes) {
   ort.env.wasm.wasmPaths = { wasm: new URL(ortWasmUrl, document.baseURI).href };
   const session = await ort.InferenceSession.create(onnxBytes, { executionProviders: ['wasm'] });
   const shape = Object.fromEntries(session.inputMetadata.map((i) => [i.name, i.shape]));
-  return { ort, session, tokens: shape.x[1], inputWidth: shape.x[2], passes: shape.masks[0] };
+  const tokens = typeof shape.x[1] === 'number' ? shape.x[1] : 0;
+  return { ort, session, tokens, inputWidth: shape.x[2], passes: shape.masks[0] };
 }
 
 /**
  * Blend "pmt" with the network on onnxruntime-web: the module's stepwise generation
  * (Module.beginGeneration) runs the stream until transitions wait, each waiting window's inputs
- * (padded to the graph's fixed token count, the padding hidden from attention) go through the
+ * (at its own length for a graph with a dynamic token axis; padded to a fixed graph's token count,
+ * the padding hidden from attention) go through the
  * session, the outputs back with complete(); the same motion and report as blend "pmt" on our
  * kernels. Resolves to what Module.generate returns.
  */
@@ -87,9 +90,9 @@ async function generateWithOrt(m, o, story, scene, seed, schedule) {
       if (s.done) break;
       for (const q of s.requests) {
         const out = await o.session.run({
-          x: new o.ort.Tensor('float32', q.x, [1, o.tokens, o.inputWidth]),
-          kd: new o.ort.Tensor('float32', q.kd, [1, o.tokens, 2]),
-          masks: new o.ort.Tensor('float32', q.masks, [o.passes, 1, o.tokens, o.tokens]),
+          x: new o.ort.Tensor('float32', q.x, [1, q.padded, o.inputWidth]),
+          kd: new o.ort.Tensor('float32', q.kd, [1, q.padded, 2]),
+          masks: new o.ort.Tensor('float32', q.masks, [o.passes, 1, q.padded, q.padded]),
         });
         const c = g.complete(q.id, out.y.data);
         if (!c.ok) return c;
