@@ -14,6 +14,7 @@
 
 #include <s2m/core/math.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <span>
@@ -49,6 +50,23 @@ template <class T, class V> void decay_spring(V& x, V& v, T halflife, T dt) {
     v = (v - j1 * (y * dt)) * e;
 }
 
+/// How a transition's velocity offsets start.
+enum class inertial_velocity {
+    full,           ///< the whole velocity difference: the output's velocity is continuous (Holden)
+    toward_offset,  ///< only the part along the offset that closes it (Bollo 2016): the offset never
+                    ///< grows, so a limb swinging away from the new pose does not swing on past it
+                    ///< and back (which doubles its speed); the velocity may change at the cut
+};
+
+/// The initial velocity offset v for offset x under `mode`.
+template <class T> vec3<T> initial_velocity_offset(const vec3<T>& x, const vec3<T>& v, inertial_velocity mode) {
+    if (mode == inertial_velocity::full) return v;
+    const T n = x.norm();
+    if (n < T(1e-9)) return vec3<T>::Zero();
+    const vec3<T> axis = x / n;
+    return axis * std::min(T(0), v.dot(axis));
+}
+
 template <class T> class inertializer {
 public:
     inertializer() = default;
@@ -57,6 +75,10 @@ public:
           vec_x_(vectors, vec3<T>::Zero()), vec_v_(vectors, vec3<T>::Zero()) {}
 
     T halflife = T(0.1);  ///< seconds for an offset to halve (about 0.3 s to fade out)
+    inertial_velocity rotation_velocity = inertial_velocity::full;  ///< of the rotation offsets
+    /// Per rotation, when not empty (one per rotation): overrides rotation_velocity.
+    std::vector<inertial_velocity> rotation_velocities;
+    inertial_velocity vector_velocity = inertial_velocity::full;    ///< of the vector offsets
 
     /// Starts a transition from what is shown (values and velocities) to the new motion.
     /// Offsets still decaying are folded in, since `shown` already includes them.
@@ -66,11 +88,12 @@ public:
                     std::span<const vec3<T>> new_vec, std::span<const vec3<T>> new_vec_vel) noexcept {
         for (std::size_t i = 0; i < rot_x_.size(); ++i) {
             rot_x_[i] = quat_log<T>(shown_rot[i] * new_rot[i].conjugate());
-            rot_v_[i] = shown_rot_vel[i] - new_rot_vel[i];
+            rot_v_[i] = initial_velocity_offset<T>(rot_x_[i], shown_rot_vel[i] - new_rot_vel[i],
+                                                   rotation_velocities.empty() ? rotation_velocity : rotation_velocities[i]);
         }
         for (std::size_t i = 0; i < vec_x_.size(); ++i) {
             vec_x_[i] = shown_vec[i] - new_vec[i];
-            vec_v_[i] = shown_vec_vel[i] - new_vec_vel[i];
+            vec_v_[i] = initial_velocity_offset<T>(vec_x_[i], shown_vec_vel[i] - new_vec_vel[i], vector_velocity);
         }
     }
 
@@ -86,10 +109,40 @@ public:
         for (std::size_t i = 0; i < vec_x_.size(); ++i) vec[i] += vec_x_[i];
     }
 
+    /// Moves the offsets dt seconds toward zero, except the rotations flagged in `slowed` (one flag
+    /// per rotation), which move slow_dt (a decay slowed for some joints, e.g. to cap how fast a
+    /// fading offset may move an arm).
+    void update(T dt, T slow_dt, std::span<const unsigned char> slowed) noexcept {
+        for (std::size_t i = 0; i < rot_x_.size(); ++i) decay_spring(rot_x_[i], rot_v_[i], halflife, slowed[i] ? slow_dt : dt);
+        for (std::size_t i = 0; i < vec_x_.size(); ++i) decay_spring(vec_x_[i], vec_v_[i], halflife, dt);
+    }
+
+    /// Adds the offsets as update(dt, slow_dt, slowed) would leave them to a frame, in place,
+    /// leaving the state as it is (to try a decay before committing to it).
+    void apply_after(T dt, T slow_dt, std::span<const unsigned char> slowed, std::span<quat<T>> rot,
+                     std::span<vec3<T>> vec) const noexcept {
+        for (std::size_t i = 0; i < rot_x_.size(); ++i) {
+            vec3<T> x = rot_x_[i], v = rot_v_[i];
+            decay_spring(x, v, halflife, slowed[i] ? slow_dt : dt);
+            rot[i] = (quat_exp<T>(x) * rot[i]).normalized();
+        }
+        for (std::size_t i = 0; i < vec_x_.size(); ++i) {
+            vec3<T> x = vec_x_[i], v = vec_v_[i];
+            decay_spring(x, v, halflife, dt);
+            vec[i] += x;
+        }
+    }
+
     /// The largest rotation offset left, radians (0 once the transition has faded).
     T largest_rotation_offset() const noexcept {
         T m = 0;
         for (const auto& x : rot_x_) m = std::max(m, x.norm());
+        return m;
+    }
+    /// The largest vector offset left (0 once the transition has faded).
+    T largest_vector_offset() const noexcept {
+        T m = 0;
+        for (const auto& x : vec_x_) m = std::max(m, x.norm());
         return m;
     }
     void clear() noexcept {

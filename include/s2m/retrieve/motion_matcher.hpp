@@ -33,6 +33,7 @@
 #include <s2m/core/character_frame.hpp>
 #include <s2m/core/clip.hpp>
 #include <s2m/core/error.hpp>
+#include <s2m/core/forward_kinematics.hpp>
 #include <s2m/db/motion_database.hpp>
 #include <s2m/match/box_tree.hpp>
 #include <s2m/match/brute_force.hpp>
@@ -76,6 +77,15 @@ struct matching_options {
     double correction_rate = 4.0;         ///< per second: the share of the error corrected (before the caps)
     double halflife = 0.1;                ///< inertialisation half-life, seconds
     bool inertialize = true;              ///< false: cut straight to the new frame
+    /// How the joints' rotation offsets start (blend/inertialization.hpp): toward_offset keeps a limb
+    /// that swings away from the new pose from swinging on past it and back (the joint jumps of fast
+    /// arm swings at a cut between two dashes); the hips' position offset keeps its whole velocity.
+    inertial_velocity rotation_velocity = inertial_velocity::toward_offset;
+    /// m/s: the fading of the rotation offsets moves no joint faster than this, relative to the body
+    /// and beyond what the new motion does (their decay is slowed where it would): a cut between poses
+    /// far apart (an arm in the other phase of its swing) fades over more frames instead of adding
+    /// its whole distance to the new motion's speed within a few. 0: no limit.
+    double max_offset_speed = 1.5;
     bool foot_lock = true;                ///< keep planted toes in place (blend/foot_lock.hpp)
     /// Per feature group multiplier, one per group of the database's layout. Empty: by group name,
     /// lower_body 1, upper_body 0.5, trajectory 3 (others 1), tuned on the follow evaluation: the
@@ -134,6 +144,11 @@ public:
         rel_rot_.resize(n), prev_rot_.resize(n), shown_rot_.resize(n), rot_vel_.resize(n), new_rot_.resize(n), new_vel_.resize(n);
         inert_ = inertializer<double>(n, 1);
         inert_.halflife = opt_.halflife;
+        fk_rot_.resize(n), fk_held_.resize(n), fk_out_.resize(n), trial_rot_.resize(n), fk_trans_.resize(n);
+        body_joint_.assign(n, 1);   // the hips and every joint below them (not a fixed root above)
+        for (std::size_t j = 0; j < n; ++j)
+            if (j != db.root.joint && !descends_from(db.skel, j, db.root.joint)) body_joint_[j] = 0;
+        inert_.rotation_velocity = opt_.rotation_velocity;
         query_.resize(d);
         seed_features_.resize(d);
         if (opt_.foot_lock) locker_.emplace(db.skel, foot_lock_legs::for_skeleton(db.skel));
@@ -316,7 +331,10 @@ private:
             inert_.transition(shown_rot_, rot_vel_, rel_rot_, new_vel_, std::span(&shown_hips_, 1),
                               std::span(&shown_hips_vel, 1), std::span(&rel_hips_, 1), std::span(&new_hips_vel, 1));
         }
-        inert_.update(dt_);
+        if (opt_.inertialize && opt_.max_offset_speed > 0)
+            inert_.update(dt_, dt_ * body_decay_share(), body_joint_);
+        else
+            inert_.update(dt_);
         prev_rot_ = shown_rot_;
         prev_hips_ = shown_hips_;
         shown_rot_ = rel_rot_;
@@ -386,6 +404,45 @@ private:
     }
 
     /// Local rotations of frame f with the root's expressed relative to f's character frame.
+    /// Each joint's position in the body-relative pose rot/hips.
+    void body_positions(const std::vector<quatd>& rot, const vec3d& hips, std::vector<vec3d>& out) {
+        const std::size_t n = db_->joint_count(), r = db_->root.joint;
+        for (std::size_t j = 0; j < n; ++j) fk_trans_[j] = db_->skel.offsets[j];
+        fk_trans_[r] = hips;
+        forward_kinematics<double>(db_->skel, pose_view<double>{rot, fk_trans_}, fk_rot_, out);
+    }
+
+    /// The share of this frame's decay the rotation offsets of the body (body_joint_: the hips and
+    /// below) may take so that the decay itself moves none of its joints more than
+    /// max_offset_speed * dt against holding them (bisection, at least 1/64 so that every offset
+    /// fades). The new motion's own speed is never limited, nor the hips' position offset (the
+    /// feet's height). No allocation.
+    double body_decay_share() {
+        if (inert_.largest_rotation_offset() < 1e-4) return 1.0;
+        auto positions = [&](double share, std::vector<vec3d>& out) {
+            trial_rot_ = rel_rot_;
+            vec3d hips = rel_hips_;
+            inert_.apply_after(dt_, dt_ * share, body_joint_, trial_rot_, std::span(&hips, 1));
+            body_positions(trial_rot_, hips, out);
+        };
+        positions(0.0, fk_held_);
+        const double cap = opt_.max_offset_speed * dt_;
+        auto moves = [&](double share) {
+            positions(share, fk_out_);
+            double m = 0;
+            for (std::size_t j = 0; j < fk_out_.size(); ++j)
+                if (body_joint_[j]) m = std::max(m, (fk_out_[j] - fk_held_[j]).norm());
+            return m > cap;
+        };
+        if (!moves(1.0)) return 1.0;
+        double lo = 1.0 / 64, hi = 1.0;
+        for (int i = 0; i < 6; ++i) {
+            const double mid = (lo + hi) / 2;
+            (moves(mid) ? hi : lo) = mid;
+        }
+        return lo;
+    }
+
     void relative_pose(std::uint32_t f, std::vector<quatd>& rot, vec3d& hips) const {
         const std::size_t n = db_->joint_count(), r = db_->root.joint;
         for (std::size_t j = 0; j < n; ++j) rot[j] = db_->rotations[f * n + j].cast<double>();
@@ -524,6 +581,15 @@ private:
     std::vector<vec3d> rot_vel_, new_vel_;
     vec3d rel_hips_ = vec3d::Zero(), prev_hips_ = vec3d::Zero(), shown_hips_ = vec3d::Zero(), new_hips_prev_ = vec3d::Zero();
     inertializer<double> inert_;
+    std::vector<quatd> fk_rot_, trial_rot_;                     // rotation_decay_share()'s scratch
+    std::vector<vec3d> fk_held_, fk_out_, fk_trans_;
+    std::vector<unsigned char> body_joint_;                     // the joints whose offsets' fading is capped
+
+    static bool descends_from(const skeleton& s, std::size_t j, std::size_t ancestor) {
+        for (int p = s.parents[j]; p >= 0; p = s.parents[std::size_t(p)])
+            if (std::size_t(p) == ancestor) return true;
+        return false;
+    }
     std::optional<foot_locker> locker_;
     bool hold_ = false;
     std::uint32_t hold_frame_ = 0;
