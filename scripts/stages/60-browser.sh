@@ -22,4 +22,7 @@ for test in tests/browser/*.mjs; do
   [ "$(basename "$test")" = harness.mjs ] && continue
   node "$test" || status=1
 done
+# The in-browser benchmark once, briefly (it must keep working; its numbers under CI's load are not
+# the README's): build-browser/bench.json.
+node bench/browser_bench.mjs --runs 1 --network-runs 1 >build-browser/bench.json || status=1
 exit $status
