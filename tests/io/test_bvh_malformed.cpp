@@ -19,6 +19,7 @@ struct expectation {
 
 constexpr expectation cases[] = {
     {"binary.bvh", 4, "binary data"},
+    {"brace_in_name.bvh", 2, "joint name '{{' contains a brace"},
     {"channel_count_7.bvh", 9, "channel count must be 0 to 6, found 7"},
     {"duplicate_channel.bvh", 9, "channel 'Xrotation' listed twice"},
     {"duplicate_joint.bvh", 6, "duplicate joint name 'Hips' (first at line 2)"},

@@ -158,6 +158,8 @@ private:
                     brace_on_line = true;
                 }
                 if (name.empty()) fail("missing joint name after " + quoted(tok));
+                // A brace in a name would be read back as the joint's block (the writer cannot quote it).
+                if (name.find_first_of("{}") != std::string_view::npos) fail("joint name " + quoted(name) + " contains a brace");
                 if (auto prev = s.find(name))
                     fail("duplicate joint name " + quoted(name) + " (first at line " +
                          std::to_string(joint_line_[*prev]) + ")");
