@@ -76,8 +76,6 @@ public:
 
     T halflife = T(0.1);  ///< seconds for an offset to halve (about 0.3 s to fade out)
     inertial_velocity rotation_velocity = inertial_velocity::full;  ///< of the rotation offsets
-    /// Per rotation, when not empty (one per rotation): overrides rotation_velocity.
-    std::vector<inertial_velocity> rotation_velocities;
     inertial_velocity vector_velocity = inertial_velocity::full;    ///< of the vector offsets
 
     /// Starts a transition from what is shown (values and velocities) to the new motion.
@@ -88,8 +86,7 @@ public:
                     std::span<const vec3<T>> new_vec, std::span<const vec3<T>> new_vec_vel) noexcept {
         for (std::size_t i = 0; i < rot_x_.size(); ++i) {
             rot_x_[i] = quat_log<T>(shown_rot[i] * new_rot[i].conjugate());
-            rot_v_[i] = initial_velocity_offset<T>(rot_x_[i], shown_rot_vel[i] - new_rot_vel[i],
-                                                   rotation_velocities.empty() ? rotation_velocity : rotation_velocities[i]);
+            rot_v_[i] = initial_velocity_offset<T>(rot_x_[i], shown_rot_vel[i] - new_rot_vel[i], rotation_velocity);
         }
         for (std::size_t i = 0; i < vec_x_.size(); ++i) {
             vec_x_[i] = shown_vec[i] - new_vec[i];

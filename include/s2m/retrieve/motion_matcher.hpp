@@ -144,7 +144,8 @@ public:
         rel_rot_.resize(n), prev_rot_.resize(n), shown_rot_.resize(n), rot_vel_.resize(n), new_rot_.resize(n), new_vel_.resize(n);
         inert_ = inertializer<double>(n, 1);
         inert_.halflife = opt_.halflife;
-        fk_rot_.resize(n), fk_held_.resize(n), fk_out_.resize(n), trial_rot_.resize(n), fk_trans_.resize(n);
+        fk_rot_.resize(n), fk_held_.resize(n), fk_out_.resize(n), trial_rot_.resize(n);
+        fk_trans_ = db.skel.offsets;   // body_positions() sets the root's
         body_joint_.assign(n, 1);   // the hips and every joint below them (not a fixed root above)
         for (std::size_t j = 0; j < n; ++j)
             if (j != db.root.joint && !descends_from(db.skel, j, db.root.joint)) body_joint_[j] = 0;
@@ -403,12 +404,9 @@ private:
         return db_->rotations[f * db_->joint_count() + db_->root.joint].cast<double>();
     }
 
-    /// Local rotations of frame f with the root's expressed relative to f's character frame.
-    /// Each joint's position in the body-relative pose rot/hips.
+    /// Each joint's position in the body-relative pose rot/hips (fk_trans_ holds the rest offsets).
     void body_positions(const std::vector<quatd>& rot, const vec3d& hips, std::vector<vec3d>& out) {
-        const std::size_t n = db_->joint_count(), r = db_->root.joint;
-        for (std::size_t j = 0; j < n; ++j) fk_trans_[j] = db_->skel.offsets[j];
-        fk_trans_[r] = hips;
+        fk_trans_[db_->root.joint] = hips;
         forward_kinematics<double>(db_->skel, pose_view<double>{rot, fk_trans_}, fk_rot_, out);
     }
 
@@ -443,6 +441,7 @@ private:
         return lo;
     }
 
+    /// Local rotations of frame f with the root's expressed relative to f's character frame.
     void relative_pose(std::uint32_t f, std::vector<quatd>& rot, vec3d& hips) const {
         const std::size_t n = db_->joint_count(), r = db_->root.joint;
         for (std::size_t j = 0; j < n; ++j) rot[j] = db_->rotations[f * n + j].cast<double>();
@@ -581,7 +580,7 @@ private:
     std::vector<vec3d> rot_vel_, new_vel_;
     vec3d rel_hips_ = vec3d::Zero(), prev_hips_ = vec3d::Zero(), shown_hips_ = vec3d::Zero(), new_hips_prev_ = vec3d::Zero();
     inertializer<double> inert_;
-    std::vector<quatd> fk_rot_, trial_rot_;                     // rotation_decay_share()'s scratch
+    std::vector<quatd> fk_rot_, trial_rot_;                     // body_decay_share()'s scratch
     std::vector<vec3d> fk_held_, fk_out_, fk_trans_;
     std::vector<unsigned char> body_joint_;                     // the joints whose offsets' fading is capped
 
