@@ -119,3 +119,53 @@ TEST_CASE("motion matcher: bad candidates are errors") {
     pose<double> p;
     CHECK_THROWS_WITH_AS(mm.advance(target, p), doctest::Contains("set_candidates"), s2m::error);
 }
+
+TEST_CASE("motion matcher: the root correction moves no joint faster than max_joint_speed beyond the clip speed") {
+    // One run clip played without searches, the target 5 m to the side so that the correction is
+    // at its cap on every frame; the same frames without correction give each joint's own speed.
+    const auto& db = default_db();
+    const std::uint32_t c = clip_named(db, "run", 120);
+    auto run = [&](double correction, double max_speed) {
+        matching_options o;
+        o.search_interval = 1'000'000;
+        o.max_correction_contact = o.max_correction_free = correction;
+        o.max_joint_speed = max_speed;
+        o.foot_lock = false;
+        motion_matcher mm(db, o);
+        const std::vector<std::uint32_t> only{c};
+        mm.set_candidates(only);
+        mm.start(db.clips[c].first_frame, character_frame<double>{});
+        const auto target = [](double) { return target_sample{vec2d(5, 0), vec2d(0, 1)}; };
+        std::vector<matched_frame> frames;
+        const clip out = follow(mm, target, 2.5, &frames);
+        return std::pair(global_positions(db.skel, out), frames);
+    };
+    const double cap = 4.0;   // m/s: below a run's fastest joints, above its slowest
+    const auto [own, own_frames] = run(0, 0);
+    const auto [limited, limited_frames] = run(3.0, cap);
+    const auto [free, free_frames] = run(3.0, 0);
+    REQUIRE(own_frames.size() == limited_frames.size());
+    const std::size_t J = db.joint_count();
+    std::size_t held = 0, checked = 0;
+    for (std::size_t f = 2; f < own_frames.size(); ++f) {
+        REQUIRE(own_frames[f].db_frame == limited_frames[f].db_frame);   // no searches: the same frames
+        double fastest_own = 0, fastest = 0, fastest_free = 0;
+        for (std::size_t j = 0; j < J; ++j) {
+            fastest_own = std::max(fastest_own, (own[f * J + j] - own[(f - 1) * J + j]).norm());
+            fastest = std::max(fastest, (limited[f * J + j] - limited[(f - 1) * J + j]).norm());
+            fastest_free = std::max(fastest_free, (free[f * J + j] - free[(f - 1) * J + j]).norm());
+        }
+        // Within the cap, or (where the clip alone is faster) no faster than the clip alone.
+        CHECK(fastest <= std::max(cap / 30, fastest_own) + 1e-9);
+        held += fastest_free > cap / 30 + 1e-6 && fastest < fastest_free - 1e-6;
+        ++checked;
+    }
+    CHECK(checked > 60);
+    CHECK(held > 5);   // the limit did something
+    // The correction still happens in the slower frames: the limited run ends nearer the target.
+    const std::size_t last = (own_frames.size() - 1) * J + db.root.joint;
+    const double d_own = std::abs(own[last].x() - 5), d_limited = std::abs(limited[last].x() - 5);
+    MESSAGE("frames held back " << held << " of " << checked << "; end 5 m target: " << d_own << " m off without correction, "
+                                << d_limited << " m with the limited one");
+    CHECK(d_limited < d_own - 1.0);
+}

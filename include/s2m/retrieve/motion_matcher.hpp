@@ -23,6 +23,12 @@
 //     the body is corrected, so the correction bends the legs instead of sliding the feet. In flight
 //     (running) nothing touches and the larger cap applies. Measured: the follow evaluation.
 //
+// Keeping jumps small (fast motion leaves little room to hide a jump): a scheduled search waits until
+// the last jump's offsets have faded below `settle_offset`; frames whose pose is more than
+// `max_jump_angle` from the shown one at some joint lose to any frame found within it; and the root
+// correction and the offsets' fading are scaled back on frames where they would move a joint faster
+// than `max_joint_speed` (about the fastest captured joints), so they happen in the slower frames.
+//
 // The output pose is expressed relative to the character frame while matching and inertialising
 // (Hips rotation and position relative to it, every other joint local), then placed in the world.
 // Deterministic for a seed on one platform. No allocation per frame once candidates are indexed.
@@ -86,6 +92,20 @@ struct matching_options {
     /// far apart (an arm in the other phase of its swing) fades over more frames instead of adding
     /// its whole distance to the new motion's speed within a few. 0: no limit.
     double max_offset_speed = 1.5;
+    /// m/s: the root correction and the offsets' fading are scaled back (together, by bisection) on a
+    /// frame where they would move some joint faster than this in the world. About the fastest the
+    /// captured joints move (a dash's hands: 0.30-0.34 m per frame at 30 fps), so a correction
+    /// hides in slower frames instead of adding to the fastest ones; where the new motion alone is
+    /// faster it adds nothing (the offsets then fade at 1/64 of their rate). 0: no limit.
+    double max_joint_speed = 9.0;
+    /// radians: a scheduled search is put off while some rotation offset of the last jump is larger
+    /// (forced searches, at a clip's end or a new action, are not), so that jumps every
+    /// search_interval do not pile offsets on offsets. 0: never put off.
+    double settle_offset = 0.2;
+    /// radians: frames whose pose is further than this from the shown one at some joint are not
+    /// jumped to while a frame within it is among those found; when none is, only the nearest pose
+    /// is (the switching bar still applies). 0: no limit.
+    double max_jump_angle = 1.6;
     bool foot_lock = true;                ///< keep planted toes in place (blend/foot_lock.hpp)
     /// Per feature group multiplier, one per group of the database's layout. Empty: by group name,
     /// lower_body 1, upper_body 0.5, trajectory 3 (others 1), tuned on the follow evaluation: the
@@ -144,7 +164,7 @@ public:
         rel_rot_.resize(n), prev_rot_.resize(n), shown_rot_.resize(n), rot_vel_.resize(n), new_rot_.resize(n), new_vel_.resize(n);
         inert_ = inertializer<double>(n, 1);
         inert_.halflife = opt_.halflife;
-        fk_rot_.resize(n), fk_held_.resize(n), fk_out_.resize(n), trial_rot_.resize(n);
+        fk_rot_.resize(n), fk_held_.resize(n), fk_out_.resize(n), trial_rot_.resize(n), last_world_.resize(n), gap_rot_.resize(n);
         fk_trans_ = db.skel.offsets;   // body_positions() sets the root's
         body_joint_.assign(n, 1);   // the hips and every joint below them (not a fixed root above)
         for (std::size_t j = 0; j < n; ++j)
@@ -197,6 +217,7 @@ public:
         force_search_ = true;
         inert_.clear();
         if (locker_) locker_->reset();
+        has_last_world_ = false;
         relative_pose(frame, rel_rot_, rel_hips_);
         shown_rot_ = rel_rot_, prev_rot_ = rel_rot_;
         shown_hips_ = prev_hips_ = rel_hips_;
@@ -245,7 +266,10 @@ public:
         const std::uint32_t clip_end = db_->clips[db_->clip_of(current_)].end_frame();
         const bool ending = seeded_ || next + db_->layout.horizon() + 1 >= clip_end;
         bool jumped = false;
-        if (force_search_ || ending || since_search_ >= opt_.search_interval) {
+        // A scheduled search waits while the last jump's offsets are still large, so that jumps do
+        // not pile offsets on offsets (a clip ping-pong between dashes in opposite phases).
+        const bool settled = opt_.settle_offset <= 0 || inert_.largest_rotation_offset() <= opt_.settle_offset;
+        if (force_search_ || ending || (since_search_ >= opt_.search_interval && settled)) {
             const auto pick = search(target, seeded_ || next >= clip_end ? std::nullopt : std::optional(next));
             since_search_ = 0;
             force_search_ = false;
@@ -313,7 +337,7 @@ private:
         const double cap = (touching ? opt_.max_correction_contact : opt_.max_correction_free) * dt_;
         vec2d fix = err * (1.0 - std::exp(-opt_.correction_rate * dt_));
         if (fix.norm() > cap) fix *= cap / fix.norm();
-        world_.position += fix;
+        root_fix_ = fix;   // applied by finish_frame, as far as max_joint_speed allows
     }
 
     /// Shows database frame `next` (after the root has moved): relative pose, inertialisation across
@@ -332,8 +356,12 @@ private:
             inert_.transition(shown_rot_, rot_vel_, rel_rot_, new_vel_, std::span(&shown_hips_, 1),
                               std::span(&shown_hips_vel, 1), std::span(&rel_hips_, 1), std::span(&new_hips_vel, 1));
         }
-        if (opt_.inertialize && opt_.max_offset_speed > 0)
-            inert_.update(dt_, dt_ * body_decay_share(), body_joint_);
+        const double share = opt_.inertialize && opt_.max_offset_speed > 0 ? body_decay_share() : 1.0;
+        const double scale = joint_speed_scale(share);
+        world_.position += root_fix_ * scale;
+        root_fix_.setZero();
+        if (share < 1.0 || scale < 1.0)
+            inert_.update(dt_, dt_ * std::max(1.0 / 64, share * scale), body_joint_);
         else
             inert_.update(dt_);
         prev_rot_ = shown_rot_;
@@ -348,6 +376,10 @@ private:
         if (locker_) {
             const std::uint8_t bits = db_->contacts[next];
             locker_->apply(out, {(bits & 3u) != 0, (bits & 12u) != 0}, dt_);
+        }
+        if (opt_.max_joint_speed > 0) {
+            forward_kinematics<double>(db_->skel, pose_view<double>(out), fk_rot_, last_world_);
+            has_last_world_ = true;
         }
         return info_;
     }
@@ -441,6 +473,36 @@ private:
         return lo;
     }
 
+    /// The share (0..1) of this frame's root correction and offset fading (at `share` of its rate)
+    /// that keeps every joint within max_joint_speed * dt of where it was shown last frame, when
+    /// doing all of it would not (bisection). 1 when there is no limit or no previous frame.
+    double joint_speed_scale(double share) {
+        if (opt_.max_joint_speed <= 0 || !has_last_world_) return 1.0;
+        const double cap = opt_.max_joint_speed * dt_;
+        const std::size_t r = db_->root.joint;
+        auto fastest = [&](double s) {
+            trial_rot_ = rel_rot_;
+            vec3d hips = rel_hips_;
+            if (opt_.inertialize) inert_.apply_after(dt_, dt_ * std::max(1.0 / 64, share * s), body_joint_, trial_rot_, std::span(&hips, 1));
+            character_frame<double> w = world_;
+            w.position += root_fix_ * s;
+            trial_rot_[r] = (w.rotation() * trial_rot_[r]).normalized();
+            fk_trans_[r] = w.to_world(hips);
+            forward_kinematics<double>(db_->skel, pose_view<double>{trial_rot_, fk_trans_}, fk_rot_, fk_out_);
+            double m = 0;
+            for (std::size_t j = 0; j < fk_out_.size(); ++j) m = std::max(m, (fk_out_[j] - last_world_[j]).squaredNorm());
+            return std::sqrt(m);
+        };
+        if (fastest(1.0) <= cap) return 1.0;
+        if (fastest(0.0) >= cap) return 0.0;
+        double lo = 0, hi = 1;
+        for (int i = 0; i < 6; ++i) {
+            const double mid = (lo + hi) / 2;
+            (fastest(mid) > cap ? hi : lo) = mid;
+        }
+        return lo;
+    }
+
     /// Local rotations of frame f with the root's expressed relative to f's character frame.
     void relative_pose(std::uint32_t f, std::vector<quatd>& rot, vec3d& hips) const {
         const std::size_t n = db_->joint_count(), r = db_->root.joint;
@@ -524,10 +586,26 @@ private:
             cost[i] = {result_[i].distance2 * ix.scale[result_[i].index], result_[i].index};
         std::stable_sort(cost.begin(), cost.begin() + std::ptrdiff_t(found),
                          [](const auto& a, const auto& b) { return a.first < b.first; });
+        // Frames whose pose is further than max_jump_angle from the shown one at some joint are left
+        // out while any frame found is within it: the offset such a jump leaves would take long to
+        // fade at max_offset_speed (a dash's arms in the opposite phase).
+        std::array<bool, 64> far{};
+        if (opt_.max_jump_angle > 0) {
+            std::array<double, 64> gap{};
+            double nearest = 1e9;
+            for (std::size_t i = 0; i < found; ++i) {
+                gap[i] = pose_gap(ix.frames[cost[i].second]);
+                nearest = std::min(nearest, gap[i]);
+            }
+            // None within the limit: only the nearest pose (the usual switching bar still applies).
+            const double limit = std::max(opt_.max_jump_angle, nearest);
+            for (std::size_t i = 0; i < found; ++i) far[i] = gap[i] > limit;
+        }
         // The best frame of each of the first K2 distinct clips.
         std::size_t picks[64];
         std::size_t n_picks = 0;
         for (std::size_t i = 0; i < found && n_picks < std::min<std::size_t>(opt_.top_k, 64); ++i) {
+            if (far[i]) continue;
             const auto c = db_->clip_of(ix.frames[cost[i].second]);
             bool seen = false;
             for (std::size_t p = 0; p < n_picks; ++p) seen |= db_->clip_of(ix.frames[cost[picks[p]].second]) == c;
@@ -546,6 +624,15 @@ private:
         const std::size_t chosen = picks[n_picks > 1 ? std::uniform_int_distribution<std::size_t>(0, n_picks - 1)(rng_) : 0];
         last_cost_ = cost[chosen].first;
         return ix.frames[cost[chosen].second];
+    }
+
+    /// The largest rotation (radians) between the shown pose and database frame f, over the joints.
+    double pose_gap(std::uint32_t f) {
+        vec3d hips;
+        relative_pose(f, gap_rot_, hips);
+        double worst = 1;   // smallest |cos(angle / 2)|
+        for (std::size_t j = 0; j < gap_rot_.size(); ++j) worst = std::min(worst, std::abs(gap_rot_[j].dot(shown_rot_[j])));
+        return 2 * std::acos(std::min(1.0, worst));
     }
 
     float distance2(std::span<const float> row) const noexcept {
@@ -583,6 +670,10 @@ private:
     std::vector<quatd> fk_rot_, trial_rot_;                     // body_decay_share()'s scratch
     std::vector<vec3d> fk_held_, fk_out_, fk_trans_;
     std::vector<unsigned char> body_joint_;                     // the joints whose offsets' fading is capped
+    vec2d root_fix_ = vec2d::Zero();                            // this frame's root correction (correct_root)
+    std::vector<vec3d> last_world_;                             // the last output's joint positions, world
+    bool has_last_world_ = false;
+    std::vector<quatd> gap_rot_;                                // pose_gap()'s scratch
 
     static bool descends_from(const skeleton& s, std::size_t j, std::size_t ancestor) {
         for (int p = s.parents[j]; p >= 0; p = s.parents[std::size_t(p)])
