@@ -28,8 +28,9 @@
 //   - adjectives: a satellite's head (exhausted -> tired) and what it "also sees";
 //   - the senses' derivationally related forms (noun "bow" <-> verb "bow", "greeting" <-> "greet");
 //   - what a sense pertains to, as a word with all its senses ("happily" -> happy, "musical" ->
-//     music), and an "-ly" adverb's adjective by its spelling where WordNet points elsewhere
-//     ("cheerfully" pertains to upbeat; cheerful is added);
+//     music), an "-ly" adverb's adjective by its spelling where WordNet points elsewhere
+//     ("cheerfully" pertains to upbeat; cheerful is added), an "-ish" or "-like" adjective's noun
+//     by its spelling, which WordNet does not link (childish -> child);
 //   - the lemma itself, whatever its part of speech (verb "wave" and noun "wave" share it).
 // Two cheap context rules sharpen the part of speech: after a determiner or number ("a bow",
 // "both hands"), and through the adjectives that follow it, verb senses count little; a text's or
@@ -474,6 +475,19 @@ inline void lexical_encoder::add_word(std::string_view form, const word_context&
             normalise(from, adverb_weight * options_.pertainym_weight);
             break;
         }
+    }
+    // An "-ish" or "-like" adjective's noun by its spelling, which WordNet does not link ("childish",
+    // "childlike" -> child, "boyish" -> boy), at the pertainym weight as for "-ly".
+    float adjective_weight = 0;
+    for (std::size_t k = 0; k < own; ++k)
+        if (lex.pos_of(ws.senses[k].synset) == part_of_speech::adjective) adjective_weight += ws.senses[k].weight;
+    for (const std::string_view suffix : {std::string_view("ish"), std::string_view("like")}) {
+        if (adjective_weight <= 0 || form.size() < suffix.size() + 3 || !form.ends_with(suffix)) continue;
+        const auto noun = lex.find(form.substr(0, form.size() - suffix.size()));
+        if (!noun || lex.senses(*noun, part_of_speech::noun).empty()) continue;
+        const std::size_t from = ws.senses.size();
+        collect(*noun, part_of_speech::noun, 1.0f, ws);
+        normalise(from, adjective_weight * options_.pertainym_weight);
     }
     if (ws.senses.empty()) return;
 
