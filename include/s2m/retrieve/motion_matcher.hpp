@@ -268,8 +268,8 @@ public:
         bool jumped = false;
         // A scheduled search waits while the last jump's offsets are still large, so that jumps do
         // not pile offsets on offsets (a clip ping-pong between dashes in opposite phases).
-        const bool settled = opt_.settle_offset <= 0 || inert_.largest_rotation_offset() <= opt_.settle_offset;
-        if (force_search_ || ending || (since_search_ >= opt_.search_interval && settled)) {
+        const auto settled = [&] { return opt_.settle_offset <= 0 || inert_.largest_rotation_offset() <= opt_.settle_offset; };
+        if (force_search_ || ending || (since_search_ >= opt_.search_interval && settled())) {
             const auto pick = search(target, seeded_ || next >= clip_end ? std::nullopt : std::optional(next));
             since_search_ = 0;
             force_search_ = false;
@@ -449,26 +449,33 @@ private:
     /// feet's height). No allocation.
     double body_decay_share() {
         if (inert_.largest_rotation_offset() < 1e-4) return 1.0;
-        auto positions = [&](double share, std::vector<vec3d>& out) {
-            trial_rot_ = rel_rot_;
-            vec3d hips = rel_hips_;
-            inert_.apply_after(dt_, dt_ * share, body_joint_, trial_rot_, std::span(&hips, 1));
-            body_positions(trial_rot_, hips, out);
-        };
-        positions(0.0, fk_held_);
+        body_positions(trial_rot_, decayed_pose(0.0), fk_held_);
         const double cap = opt_.max_offset_speed * dt_;
         auto moves = [&](double share) {
-            positions(share, fk_out_);
+            body_positions(trial_rot_, decayed_pose(share), fk_out_);
             double m = 0;
             for (std::size_t j = 0; j < fk_out_.size(); ++j)
                 if (body_joint_[j]) m = std::max(m, (fk_out_[j] - fk_held_[j]).norm());
             return m > cap;
         };
         if (!moves(1.0)) return 1.0;
-        double lo = 1.0 / 64, hi = 1.0;
+        return bisect(1.0 / 64, 1.0, moves);
+    }
+
+    /// The new frame's body-relative pose with the offsets as they would be after this frame's
+    /// decay, the body's rotation offsets at `share` of it: rotations in trial_rot_, the hips returned.
+    vec3d decayed_pose(double share) {
+        trial_rot_ = rel_rot_;
+        vec3d hips = rel_hips_;
+        if (opt_.inertialize) inert_.apply_after(dt_, dt_ * share, body_joint_, trial_rot_, std::span(&hips, 1));
+        return hips;
+    }
+
+    /// The largest x in [lo, hi] (to 1/64 of the interval) with too_much(x) false, given too_much(hi).
+    template <class TooMuch> static double bisect(double lo, double hi, TooMuch&& too_much) {
         for (int i = 0; i < 6; ++i) {
             const double mid = (lo + hi) / 2;
-            (moves(mid) ? hi : lo) = mid;
+            (too_much(mid) ? hi : lo) = mid;
         }
         return lo;
     }
@@ -481,9 +488,7 @@ private:
         const double cap = opt_.max_joint_speed * dt_;
         const std::size_t r = db_->root.joint;
         auto fastest = [&](double s) {
-            trial_rot_ = rel_rot_;
-            vec3d hips = rel_hips_;
-            if (opt_.inertialize) inert_.apply_after(dt_, dt_ * std::max(1.0 / 64, share * s), body_joint_, trial_rot_, std::span(&hips, 1));
+            const vec3d hips = decayed_pose(std::max(1.0 / 64, share * s));
             character_frame<double> w = world_;
             w.position += root_fix_ * s;
             trial_rot_[r] = (w.rotation() * trial_rot_[r]).normalized();
@@ -495,12 +500,7 @@ private:
         };
         if (fastest(1.0) <= cap) return 1.0;
         if (fastest(0.0) >= cap) return 0.0;
-        double lo = 0, hi = 1;
-        for (int i = 0; i < 6; ++i) {
-            const double mid = (lo + hi) / 2;
-            (fastest(mid) > cap ? hi : lo) = mid;
-        }
-        return lo;
+        return bisect(0.0, 1.0, [&](double s) { return fastest(s) > cap; });
     }
 
     /// Local rotations of frame f with the root's expressed relative to f's character frame.

@@ -434,12 +434,13 @@ inline void lexical_encoder::add_word(std::string_view form, const word_context&
     // What a sense pertains to, as a word with all its senses ("happily" -> happy), sharing the
     // sense's weight.
     const std::size_t own = ws.senses.size();
-    float adverb_weight = 0;
+    float adverb_weight = 0, adjective_weight = 0;
     std::array<word_id, 8> pertained{};
     std::size_t pertained_count = 0;
     for (std::size_t k = 0; k < own; ++k) {
         const auto e = ws.senses[k];
         if (lex.pos_of(e.synset) == part_of_speech::adverb) adverb_weight += e.weight;
+        if (lex.pos_of(e.synset) == part_of_speech::adjective) adjective_weight += e.weight;
         for (const synset_link& l : lex.links(e.synset, synset_relation::pertainym)) {
             if (l.source_word != e.position) continue;
             const auto targets = lex.words(l.target);
@@ -478,9 +479,6 @@ inline void lexical_encoder::add_word(std::string_view form, const word_context&
     }
     // An "-ish" or "-like" adjective's noun by its spelling, which WordNet does not link ("childish",
     // "childlike" -> child, "boyish" -> boy), at the pertainym weight as for "-ly".
-    float adjective_weight = 0;
-    for (std::size_t k = 0; k < own; ++k)
-        if (lex.pos_of(ws.senses[k].synset) == part_of_speech::adjective) adjective_weight += ws.senses[k].weight;
     for (const std::string_view suffix : {std::string_view("ish"), std::string_view("like")}) {
         if (adjective_weight <= 0 || form.size() < suffix.size() + 3 || !form.ends_with(suffix)) continue;
         const auto noun = lex.find(form.substr(0, form.size() - suffix.size()));
