@@ -195,8 +195,9 @@ struct searcher {
         std::size_t o = 0;
         for (const auto& g : db.layout.groups)
             for (const auto& t : g.terms) {
-                if (t.kind == feature_term_kind::joint_position || t.kind == feature_term_kind::joint_velocity) {
-                    for (int k = 0; k < 3; ++k, ++o) query[o] = pose_row[o];
+                if (t.kind == feature_term_kind::joint_position || t.kind == feature_term_kind::joint_velocity ||
+                    t.kind == feature_term_kind::learned_code) {
+                    for (std::size_t k = 0; k < t.dimension(); ++k, ++o) query[o] = pose_row[o];
                     continue;
                 }
                 const double tau = double(t.index) * dt;

@@ -4,8 +4,11 @@
 # Two databases are measured:
 #   locomotion  every train-split take of the forward-locomotion contents (walk, walk turns, run,
 #               dash) of ../shared/data/bandai, built here into build/eval/locomotion.s2mdb
+#   learned     the same takes with the learned matching feature (data/learned_encoder.safetensors,
+#               tools/train/learned_feature.py; weight S2M_LEARNED_WEIGHT, default 1), into
+#               build/eval/locomotion-learned.s2mdb: the protocol with and without it
 #   default     data/default.s2mdb, the committed default (its test-split clips are not searched)
-# Prints the two markdown tables; JSON in build/eval/follow-{locomotion,default}.json.
+# Prints the three markdown tables; JSON in build/eval/follow-{locomotion,learned,default}.json.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh >/dev/null
@@ -22,8 +25,11 @@ mkdir -p build/eval
 mapfile -t takes < <(ls "$ds1"/*.bvh "$ds2"/*.bvh | grep -E '_(walk|walk-turn-left|walk-turn-right|run|dash)_' |
   grep -vE '_(youthful|musical)_' | grep -vE 'dataset-2_.*_[0-9]*0\.bvh$' | grep -vE 'dataset-1_.*_002\.bvh$')
 build/bin/s2m build-db --quiet --bvh "${takes[@]}" --out build/eval/locomotion.s2mdb
-for db in locomotion default; do
+build/bin/s2m build-db --quiet --bvh "${takes[@]}" --learned-encoder data/learned_encoder.safetensors \
+  --learned-weight "${S2M_LEARNED_WEIGHT:-1}" --out build/eval/locomotion-learned.s2mdb
+for db in locomotion learned default; do
   path=build/eval/locomotion.s2mdb
+  [ "$db" = learned ] && path=build/eval/locomotion-learned.s2mdb
   [ "$db" = default ] && path=data/default.s2mdb
   echo "### $db database ($path)"
   build/bin/s2m_eval_follow --db "$path" --takes build/data/ds1 build/data/ds2 --seeds 50 --seed 0 \

@@ -36,7 +36,7 @@ s2m_add_test_suite(test_io SOURCES
   io/test_bvh_reader.cpp io/test_bvh_writer.cpp io/test_bvh_malformed.cpp io/test_numbers.cpp io/test_scene.cpp io/test_schedule.cpp io/test_trajectory.cpp
   io/test_gltf_writer.cpp)
 
-s2m_add_test_suite(test_features SOURCES features/test_features.cpp)
+s2m_add_test_suite(test_features SOURCES features/test_features.cpp features/test_pose_window_encoder.cpp)
 
 s2m_add_test_suite(test_path SOURCES path/test_curve.cpp path/test_planner.cpp)
 
@@ -70,7 +70,7 @@ foreach(n 1 2)
   set_tests_properties(unpack_ds${n} PROPERTIES FIXTURES_SETUP "ds${n};realdata" TIMEOUT 600)
 endforeach()
 s2m_add_test_suite(test_realdata SOURCES io/test_bvh_realdata.cpp db/test_database_realdata.cpp
-  match/test_match_realdata.cpp
+  match/test_match_realdata.cpp features/test_pose_window_encoder_realdata.cpp
   PROPERTIES FIXTURES_REQUIRED realdata TIMEOUT 900 LABELS realdata)
 
 if(TARGET s2m_cli AND NOT EMSCRIPTEN)

@@ -12,6 +12,10 @@ add_test(NAME cli_build_db COMMAND bash ${CLI_SH} build_db ${S2M_BIN} ${CLI_WORK
 add_test(NAME cli_convert_realdata COMMAND bash ${CLI_SH} convert_realdata ${S2M_BIN}
          ${CMAKE_BINARY_DIR}/converted ${CMAKE_BINARY_DIR}/data/ds1 ${S2M_SHARED_DIR}/data/cmu-sample)
 set_tests_properties(cli_convert_realdata PROPERTIES FIXTURES_REQUIRED ds1 FIXTURES_SETUP realdata TIMEOUT 600)
+# build-db --learned-encoder on Bandai takes (the committed encoder reads the Bandai joints).
+add_test(NAME cli_build_db_learned COMMAND bash ${CLI_SH} build_db_learned ${S2M_BIN} ${CLI_WORK}/build_db_learned
+         ${CMAKE_BINARY_DIR}/data/ds1 ${PROJECT_SOURCE_DIR}/data ${S2M_SHARED_DIR}/data/cmu-sample)
+set_tests_properties(cli_build_db_learned PROPERTIES FIXTURES_REQUIRED ds1 TIMEOUT 300)
 
 # s2m path: the default scene, scene files, usage and every malformed scene fixture.
 foreach(t path_default path_scene path_usage path_malformed)

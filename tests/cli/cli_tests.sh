@@ -95,5 +95,31 @@ JSON
   expect_error 2 "/nonexistent" "$s2m" build-db --bvh /nonexistent --out "$work/x.s2mdb"
   expect_error 2 "$fixtures/bvh/bad/binary.bvh" "$s2m" build-db --bvh "$fixtures/bvh/bad" --out "$work/x.s2mdb"
   ;;
+build_db_learned)
+  ds1=$1/dataset/Bandai-Namco-Research-Motiondataset-1/data data=$2 cmu=$3
+  enc=$data/learned_encoder.safetensors
+  if [ -d "$ds1" ]; then
+    "$s2m" build-db --quiet --bvh "$ds1/dataset-1_walk_normal_001.bvh" "$ds1/dataset-1_run_normal_001.bvh" \
+      --learned-encoder "$enc" --learned-weight 0.5 --out "$work/learned.s2mdb" || fail "build-db --learned-encoder"
+    "$s2m" info --db "$work/learned.s2mdb" >"$work/learned.json" || fail "info --db learned"
+    node -e '
+      const j = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
+      const g = j.feature_groups.find(g => g.name === "learned");
+      const ok = g && g.dimension === 16 && g.weight === 0.5 && j.feature_dimension === 45 + 16 && j.clips === 2 &&
+                 /Learned feature: learned_encoder.safetensors/.test(j.provenance);
+      if (!ok) { console.error("unexpected database info:", j); process.exit(1); }' "$work/learned.json" || fail "info --db learned JSON"
+    expect_error 2 "--learned-weight" "$s2m" build-db --bvh "$ds1/dataset-1_walk_normal_001.bvh" --learned-encoder "$enc" \
+      --learned-weight -1 --out "$work/x.s2mdb"
+  fi
+  expect_error 2 "$work/none.safetensors" "$s2m" build-db --bvh "$cmu" --learned-encoder "$work/none.safetensors" --out "$work/x.s2mdb"
+  printf 'not a safetensors file' >"$work/bad.safetensors"
+  expect_error 2 "$work/bad.safetensors@0" "$s2m" build-db --bvh "$cmu" --learned-encoder "$work/bad.safetensors" --out "$work/x.s2mdb"
+  if [ -d "$cmu" ]; then
+    printf '{"131_01.bvh": {"content": "walk"}, "131_02.bvh": {"content": "walk"}, "131_03.bvh": {"content": "hop"}}' >"$work/manifest.json"
+    # The CMU skeleton has no "Spine": the encoder cannot read it.
+    expect_error 2 "$enc" "$s2m" build-db --bvh "$cmu" --manifest "$work/manifest.json" --learned-encoder "$enc" --out "$work/x.s2mdb"
+  fi
+  [ ! -e "$work/x.s2mdb" ] || fail "a failed build-db left its output"
+  ;;
 *) fail "unknown test $test" ;;
 esac

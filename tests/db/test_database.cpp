@@ -230,3 +230,102 @@ TEST_CASE("frame_filter excludes clip ends and a window around the current frame
     CHECK_FALSE(f(60));
     CHECK(frame_filter(db).excluded_count() == 90);  // the default layout looks 30 frames ahead
 }
+
+namespace {
+// A learned encoder for the synthetic takes: the Hips and Head now and 5 frames ago -> 3 values.
+std::shared_ptr<const pose_window_encoder> tiny_encoder() {
+    std::map<std::string, std::pair<std::vector<std::size_t>, std::vector<float>>> t;
+    std::vector<float> w(3 * 12);
+    for (std::size_t i = 0; i < w.size(); ++i) w[i] = float(std::sin(double(i) * 1.7)) * 0.5f;
+    t["input_mean"] = {{12}, std::vector<float>(12, 0.1f)};
+    t["input_std"] = {{12}, std::vector<float>(12, 0.5f)};
+    t["encoder.0.weight"] = {{3, 12}, w};
+    t["encoder.0.bias"] = {{3}, {0.1f, -0.2f, 0.3f}};
+    const std::string bytes = nn::write_safetensors(
+        t, {{"format", "s2m-pose-window-encoder-1"}, {"offsets", "[-5, 0]"}, {"joints", "[\"Hips\", \"Head\"]"}});
+    return std::make_shared<const pose_window_encoder>(pose_window_encoder::parse(bytes, "tiny.safetensors"));
+}
+
+motion_database learned_database() {
+    database_settings s;
+    s.learned_encoder = tiny_encoder();
+    s.learned_weight = 0.5f;
+    database_builder b(s);
+    for (int i = 0; i < 2; ++i) b.add(synthetic_take(i, 30), {"walk", "normal", "walk"}, "take" + std::to_string(i) + ".bvh");
+    return b.finish("synthetic test data");
+}
+}  // namespace
+
+TEST_CASE("a learned encoder adds a learned group whose codes vary, and the file carries the encoder") {
+    const motion_database db = learned_database();
+    REQUIRE(db.layout.groups.size() == 4);
+    CHECK(db.layout.groups[3].name == "learned");
+    CHECK(db.layout.groups[3].weight == 0.5f);
+    CHECK(db.layout.learned_code_size() == 3);
+    CHECK(db.feature_dimension() == 45 + 3);
+    // The codes follow the motion: not one value for every frame.
+    const std::size_t at = db.layout.offset(3);
+    float lo = 1e9f, hi = -1e9f;
+    for (std::size_t f = 0; f < db.frame_count(); ++f) lo = std::min(lo, db.normalized_row(f)[at]), hi = std::max(hi, db.normalized_row(f)[at]);
+    CHECK(hi - lo > 0.5f);
+
+    const motion_database back = load_database(serialize_database(db), "learned.s2mdb");
+    REQUIRE(back.learned_encoder);
+    CHECK(back.layout == db.layout);
+    REQUIRE(back.normalized.size() == db.normalized.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < db.normalized.size(); ++i) worst = std::max(worst, double(std::abs(back.normalized[i] - db.normalized[i])));
+    CHECK(worst < 0.02);  // the file's rotation quantisation only
+
+    // raw_features on motion from outside the database gives what the database stores for it.
+    clip_kinematics k;
+    const auto take = synthetic_take(0, 30);
+    k.compute(take.skel, take.motion, db.root);
+    std::vector<float> raw(k.frame_count * db.feature_dimension());
+    db.raw_features(k, raw);
+    const std::size_t d = db.feature_dimension();
+    for (std::size_t f : {0u, 7u, 29u}) {
+        std::vector<float> row(raw.begin() + std::ptrdiff_t(f * d), raw.begin() + std::ptrdiff_t((f + 1) * d));
+        db.normalizer.apply_in_place(row);
+        for (std::size_t v = 0; v < d; ++v) CHECK(row[v] == doctest::Approx(db.normalized_row(f)[v]).epsilon(1e-4));
+    }
+}
+
+TEST_CASE("a database whose layout has a learned group needs its encoder, of the same code size") {
+    motion_database db = learned_database();
+    db.learned_encoder.reset();  // the layout keeps the group: the file has no LENC section
+    try {
+        (void)load_database(serialize_database(db), "db.s2mdb");
+        FAIL("no error");
+    } catch (const s2m::error& e) {
+        CHECK(std::string(e.what()) == "db.s2mdb@32: the layout has a learned group but there is no LENC section (its encoder)");
+    }
+    CHECK_THROWS_WITH_AS(db.compute_derived(), "database: the feature layout has a learned group (3 values) but no learned encoder",
+                         s2m::error);
+    db = learned_database();
+    db.layout.groups[3].terms[0].index = 4;
+    try {
+        (void)load_database(serialize_database(db), "db.s2mdb");
+        FAIL("no error");
+    } catch (const s2m::error& e) {
+        CHECK(std::string(e.what()).find("the LENC encoder's code has 3 values, the layout's learned group 4") != std::string::npos);
+    }
+    db = learned_database();
+    db.layout.groups[0].terms.push_back({feature_term_kind::learned_code, 3});
+    try {
+        (void)load_database(serialize_database(db), "db.s2mdb");
+        FAIL("no error");
+    } catch (const s2m::error& e) {
+        CHECK(std::string(e.what()).find("a layout has at most one learned_code term") != std::string::npos);
+    }
+}
+
+TEST_CASE("the committed database fixture with a learned group loads, its encoder from the file") {
+    const motion_database db = load_database(io::read_file(test::fixture("db/tiny_learned.s2mdb")), "tiny_learned.s2mdb");
+    REQUIRE(db.learned_encoder);
+    CHECK(db.layout.learned_code_size() == 3);
+    CHECK(db.learned_encoder->joint_names().size() == 2);
+    CHECK(db.frame_count() == 8);
+    // Written again, the file is the same bytes: the encoder travels unchanged.
+    CHECK(serialize_database(db) == io::read_file(test::fixture("db/tiny_learned.s2mdb")));
+}

@@ -123,7 +123,6 @@ int main(int argc, char** argv) {
         std::mt19937_64 rng(seed);
         std::vector<seed_pose> seed_poses;
         const feature_layout& layout = db.layout;
-        const layout_extractor extract{&layout};
         for (int i = 0; i < seeds; ++i) {
             const auto& path = test[std::uniform_int_distribution<std::size_t>(0, test.size() - 1)(rng)];
             const auto doc = bvh::read_file(path);
@@ -142,8 +141,10 @@ int main(int argc, char** argv) {
             };
             copy(f, s.now);
             copy(f - 1, s.before);
-            s.features.resize(layout.dimension());
-            extract.extract(k, f, s.features);
+            std::vector<float> take_features(k.frame_count * layout.dimension());
+            db.raw_features(k, take_features);  // the learned group too, with the database's encoder
+            s.features.assign(take_features.begin() + std::ptrdiff_t(f * layout.dimension()),
+                              take_features.begin() + std::ptrdiff_t((f + 1) * layout.dimension()));
             db.normalizer.apply_in_place(s.features);
             seed_poses.push_back(std::move(s));
         }

@@ -65,7 +65,8 @@ registered add_build_db(CLI::App& app) {
     auto* cmd = app.add_subcommand("build-db", "build a motion database from BVH takes");
     struct options {
         std::vector<std::string> bvh;
-        std::string manifest, out, unit;
+        std::string manifest, out, unit, learned;
+        float learned_weight = 1.0f;
         bool quiet = false;
     };
     auto o = std::make_shared<options>();
@@ -73,6 +74,10 @@ registered add_build_db(CLI::App& app) {
     cmd->add_option("--manifest", o->manifest, "JSON labels for takes without Bandai file names");
     cmd->add_option("--out", o->out, "the database file to write (.s2mdb)")->required();
     add_unit_option(*cmd, o->unit);
+    cmd->add_option("--learned-encoder", o->learned,
+                    "a learned feature encoder (.safetensors, tools/train/learned_feature.py): its code becomes the "
+                    "feature group \"learned\" and the database carries it");
+    cmd->add_option("--learned-weight", o->learned_weight, "the learned group's weight (default 1)");
     cmd->add_flag("--quiet", o->quiet, "no summary on stderr");
     return {cmd, [o]() {
         std::vector<std::filesystem::path> takes;
@@ -94,7 +99,13 @@ registered add_build_db(CLI::App& app) {
         const auto manifest = o->manifest.empty() ? std::map<std::string, clip_labels>{} : read_manifest(o->manifest);
         bvh::read_options ro;
         ro.meters_per_unit = parse_unit(o->unit);
-        database_builder builder;
+        database_settings settings;
+        if (!o->learned.empty()) {
+            if (!(o->learned_weight >= 0.0f)) throw s2m::error("--learned-weight", "must be a non-negative number");
+            settings.learned_encoder = std::make_shared<const pose_window_encoder>(pose_window_encoder::load(o->learned));
+            settings.learned_weight = o->learned_weight;
+        }
+        database_builder builder(settings);
         bool bandai = false;
         for (const auto& t : takes) {
             clip_labels labels;
@@ -111,6 +122,9 @@ registered add_build_db(CLI::App& app) {
         }
         std::string provenance = "Built by s2m build-db " + std::string(version_string) + " from " +
                                  std::to_string(takes.size()) + " BVH takes.";
+        if (settings.learned_encoder)
+            provenance += " Learned feature: " + std::filesystem::path(o->learned).filename().string() + ", weight " +
+                          std::to_string(o->learned_weight) + ".";
         if (bandai)
             provenance += " Derived from the Bandai Namco Research Motion Dataset (Bandai Namco Research Inc., "
                           "Kobayashi et al. 2023, arXiv:2306.08861), licensed CC BY-NC 4.0: non-commercial use "

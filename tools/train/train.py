@@ -11,6 +11,8 @@ Models (same size and windows; only the schedule of the attention mask differs):
   context  the paper's "Context Transformer" row (Qin et al. 2022): one pass, every frame to generate
            hidden in every layer
   layer    "without progressive generation": one pass, layer l of L hides the central (1 - l/L)
+  plain    a diagnosis baseline, not a row of the paper: one pass, nothing hidden (like the plain
+           encoder the issue measured); at equal windows it learns as the Context Transformer does
 
 Windows (tools/train/windows.py): 10 context frames, n frames to generate drawn uniformly from 5..70
 per batch (so a batch has one shape, T = n + 11 tokens), one target frame; canonical frame; the frames
@@ -63,7 +65,8 @@ import windows as W  # noqa: E402
 
 MODELS = {"full": dict(iterations=3, mask_schedule="iteration"),
           "context": dict(iterations=1, mask_schedule="iteration"),
-          "layer": dict(iterations=1, mask_schedule="layer")}
+          "layer": dict(iterations=1, mask_schedule="layer"),
+          "plain": dict(iterations=1, mask_schedule="none")}
 LOSS_WEIGHTS = dict(rot=1.0, root=1.0, contact=0.1, pos=1.0, smooth=0.5, foot=0.25)
 BETA = 0.01
 BETA_Z = 0.1  # smooth-L1 threshold of the z-scored position term

@@ -6,6 +6,7 @@
 #include <s2m/db/motion_database.hpp>
 #include <s2m/io/bvh_document.hpp>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -20,6 +21,10 @@ struct database_settings {
     std::optional<feature_layout> layout;
     float lower_body_weight = 1.0f, upper_body_weight = 1.0f, trajectory_weight = 1.0f;
     feature_normalizer::scaling scaling = feature_normalizer::scaling::per_dimension;
+    /// The learned feature (paper section 3.2): with an encoder, a group "learned" of its code is
+    /// appended to the layout, with this weight; the database carries the encoder.
+    std::shared_ptr<const pose_window_encoder> learned_encoder;
+    float learned_weight = 1.0f;
     /// Contacts; by default the feet and toes found by role (contact_rule::for_skeleton).
     std::optional<contact_rule> contacts;
     /// Translations closer than this to the joint's offset count as not animated, and bone lengths
@@ -92,6 +97,13 @@ private:
         db_.layout = settings_.layout ? *settings_.layout
                                       : default_feature_layout(s, settings_.lower_body_weight,
                                                                settings_.upper_body_weight, settings_.trajectory_weight);
+        if (settings_.learned_encoder) {
+            settings_.learned_encoder->bind(s);  // the encoder's joints must exist: an error names the missing one
+            db_.layout.groups.push_back({"learned",
+                                         {{feature_term_kind::learned_code, std::uint32_t(settings_.learned_encoder->code_size())}},
+                                         settings_.learned_weight});
+            db_.learned_encoder = settings_.learned_encoder;
+        }
         db_.scaling = settings_.scaling;
         db_.contacts_rule = settings_.contacts ? *settings_.contacts : contact_rule::for_skeleton(s);
         // Animated translations: every root, and every joint whose translation leaves its offset in

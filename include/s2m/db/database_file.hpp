@@ -13,6 +13,8 @@
 //         component (index of the dropped largest component in bits 45-46 of a 48-bit word);
 //         worst angle error about 1.2e-4 rad (tested), so FK moves joints by about 0.1 mm
 //   TRNS  local translations of the animated joints, frame-major, 3 x float32 meters each
+//   LENC  (only with a learned feature group) the learned encoder, its safetensors file as it was
+//         read (features/pose_window_encoder.hpp), so that codes are recomputed from the motion too
 //
 // Contacts and features are recomputed on load (compute_derived), so they always match the code.
 // Errors name the byte offset: `db.s2mdb@24: checksum mismatch (the file is corrupt)`.
@@ -32,6 +34,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -146,6 +149,7 @@ inline std::string serialize_database(const motion_database& db) {
     db_format::put_section(payload, "META", meta.dump());
     db_format::put_section(payload, "ROTQ", rot);
     db_format::put_section(payload, "TRNS", trn);
+    if (db.learned_encoder) db_format::put_section(payload, "LENC", db.learned_encoder->bytes());
 
     std::string out(db_format::magic, 8);
     db_format::put_u32(out, db_format::version);
@@ -183,8 +187,8 @@ public:
         const std::string_view payload = b_.substr(db_format::header_size);
         if (XXH3_64bits(payload.data(), payload.size()) != u64(24)) fail(24, "checksum mismatch (the file is corrupt)");
 
-        std::string_view meta, rot, trn;
-        std::size_t meta_at = 0, rot_at = 0, trn_at = 0;
+        std::string_view meta, rot, trn, lenc;
+        std::size_t meta_at = 0, rot_at = 0, trn_at = 0, lenc_at = 0;
         for (std::size_t at = db_format::header_size; at < b_.size();) {
             if (b_.size() - at < 16) fail(at, "truncated section header");
             const std::string_view tag = b_.substr(at, 4);
@@ -195,6 +199,7 @@ public:
             if (tag == "META") meta = data, meta_at = data_at;
             else if (tag == "ROTQ") rot = data, rot_at = data_at;
             else if (tag == "TRNS") trn = data, trn_at = data_at;
+            else if (tag == "LENC") lenc = data, lenc_at = data_at;
             // Unknown sections are skipped: later versions may add some.
             at = data_at + std::size_t(n) + std::size_t((8 - n % 8) % 8);
         }
@@ -222,6 +227,15 @@ public:
             std::memcpy(v, trn.data() + i * 12, 12);
             db.translations[i] = vec3f(v[0], v[1], v[2]);
             if (!db.translations[i].allFinite()) fail(trn_at + i * 12, "translation is not a finite number");
+        }
+        if (const std::size_t code = db.layout.learned_code_size()) {
+            if (!lenc_at) fail(db_format::header_size, "the layout has a learned group but there is no LENC section (its encoder)");
+            const std::string where = std::string(src_) + "@" + std::to_string(lenc_at) + " (LENC)";
+            auto enc = std::make_shared<pose_window_encoder>(pose_window_encoder::parse(std::string(lenc), where));
+            if (enc->code_size() != code)
+                fail(lenc_at, "the LENC encoder's code has " + std::to_string(enc->code_size()) + " values, the layout's learned group " +
+                                  std::to_string(code));
+            db.learned_encoder = std::move(enc);
         }
         db.compute_derived();
         return db;
@@ -355,6 +369,7 @@ private:
         if (next != frame_count_) bad("/clips", "cover " + std::to_string(next) + " frames, not frame_count " + std::to_string(frame_count_));
 
         const json& layout = array(get(m, "layout", ""), "/layout");
+        std::size_t learned_terms = 0;
         for (std::size_t g = 0; g < layout.size(); ++g) {
             const std::string p = "/layout/" + std::to_string(g);
             feature_group group;
@@ -364,9 +379,12 @@ private:
             for (std::size_t t = 0; t < terms.size(); ++t) {
                 const std::string tp = p + "/terms/" + std::to_string(t);
                 if (!terms[t].is_array() || terms[t].size() != 2) bad(tp, "must be [kind, index]");
-                const auto kind = feature_term_kind(index(terms[t][0], tp + "/0", 4));
+                const auto kind = feature_term_kind(index(terms[t][0], tp + "/0", 5));
                 const bool joint_term = kind == feature_term_kind::joint_position || kind == feature_term_kind::joint_velocity;
-                const auto idx = std::uint32_t(index(terms[t][1], tp + "/1", joint_term ? n : 100000));
+                const bool learned = kind == feature_term_kind::learned_code;
+                const auto idx = std::uint32_t(index(terms[t][1], tp + "/1", joint_term ? n : learned ? 1025 : 100000));
+                if (learned && idx == 0) bad(tp + "/1", "a learned code has at least one value");
+                if (learned && learned_terms++ > 0) bad(tp, "a layout has at most one learned_code term");
                 group.terms.push_back({kind, idx});
             }
             db.layout.groups.push_back(std::move(group));

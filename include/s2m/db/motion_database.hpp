@@ -12,9 +12,11 @@
 #include <s2m/features/kinematics.hpp>
 #include <s2m/features/layout.hpp>
 #include <s2m/features/normalizer.hpp>
+#include <s2m/features/pose_window_encoder.hpp>
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -44,6 +46,7 @@ struct motion_database {
     std::vector<std::uint8_t> contacts;  // one byte per frame: bits Foot_L, Toes_L, Foot_R, Toes_R
 
     feature_layout layout;
+    std::shared_ptr<const pose_window_encoder> learned_encoder;  // for a learned_code term (else null)
     feature_normalizer::scaling scaling = feature_normalizer::scaling::per_dimension;
     feature_normalizer normalizer;       // raw = normalized / scale + mean
     std::vector<float> normalized;       // frame_count() * layout.dimension()
@@ -98,15 +101,40 @@ struct motion_database {
         return out;
     }
 
+    /// Checks that a layout with a learned group has its encoder, of the same code size and for
+    /// this skeleton; returns the encoder's joints (empty without a learned group).
+    std::vector<std::size_t> bind_learned_encoder() const {
+        const std::size_t code = layout.learned_code_size();
+        if (code == 0) return {};
+        if (!learned_encoder)
+            throw error("database", "the feature layout has a learned group (" + std::to_string(code) +
+                                        " values) but no learned encoder");
+        if (learned_encoder->code_size() != code)
+            throw error(learned_encoder->name(), "the encoder's code has " + std::to_string(learned_encoder->code_size()) +
+                                                     " values, the layout's learned group " + std::to_string(code));
+        return learned_encoder->bind(skel);
+    }
+
+    /// The raw (not normalised) features of every frame of kinematics k of this database's skeleton,
+    /// out[k.frame_count x feature_dimension()]: what compute_derived stores for a clip, also for
+    /// motion from outside the database (a seed take).
+    void raw_features(const clip_kinematics& k, std::span<float> out) const {
+        std::vector<float> codes;
+        pose_window_encoder::scratch scratch;
+        raw_features(k, bind_learned_encoder(), codes, scratch, out);
+    }
+
     /// Recomputes what is derived from the motion: contacts and raw features (per clip, from its
     /// kinematics), the normaliser (fitted on all frames) and the normalised features. The raw
     /// features are computed into `normalized` and normalised in place: no second copy.
     void compute_derived() {
         const std::size_t n = frame_count(), d = feature_dimension(), nj = joint_count();
+        const std::vector<std::size_t> learned_joints = bind_learned_encoder();
         contacts.assign(n, 0);
         normalized.assign(n * d, 0.0f);
         clip_kinematics k;
-        const layout_extractor extract{&layout};
+        std::vector<float> codes;
+        pose_window_encoder::scratch scratch;
         pose<double> p(nj);
         for (std::size_t c = 0; c < clips.size(); ++c) {
             const std::uint32_t f0 = clips[c].first_frame;
@@ -115,11 +143,23 @@ struct motion_database {
                 return pose_view<double>(p);
             });
             detect_contacts(k, contacts_rule, std::span(contacts).subspan(f0, clips[c].frame_count));
-            for (std::uint32_t f = 0; f < clips[c].frame_count; ++f)
-                extract.extract(k, f, std::span(normalized).subspan((f0 + f) * d, d));
+            raw_features(k, learned_joints, codes, scratch, std::span(normalized).subspan(std::size_t(f0) * d, k.frame_count * d));
         }
         normalizer.fit(normalized, layout, scaling);
         for (std::size_t f = 0; f < n; ++f) normalizer.apply_in_place(std::span(normalized).subspan(f * d, d));
+    }
+
+private:
+    void raw_features(const clip_kinematics& k, std::span<const std::size_t> learned_joints, std::vector<float>& codes,
+                      pose_window_encoder::scratch& scratch, std::span<float> out) const {
+        const std::size_t d = feature_dimension();
+        layout_extractor extract{&layout};
+        if (!learned_joints.empty()) {
+            codes.resize(k.frame_count * learned_encoder->code_size());
+            learned_encoder->encode(k, learned_joints, codes, scratch);
+            extract.learned = codes;
+        }
+        for (std::size_t f = 0; f < k.frame_count; ++f) extract.extract(k, f, out.subspan(f * d, d));
     }
 };
 

@@ -7,7 +7,8 @@
 //   lower body  Foot_L, Foot_R positions and velocities, Hips velocity             15
 //   upper body  Head, Hand_L, Hand_R positions and velocities                       18
 //   trajectory  ground position and facing direction at +10, +20, +30 frames       12
-// The learned group (the auto-encoder's code) is appended by the training issue.
+// The learned group (section 3.2's auto-encoder code, features/pose_window_encoder.hpp) is one
+// `learned_code` term whose index is the code's size; a database built with an encoder appends it.
 #pragma once
 
 #include <s2m/core/error.hpp>
@@ -29,6 +30,7 @@ enum class feature_term_kind : std::uint8_t {
     joint_velocity = 1,    // joint velocity in the character frame (3)
     future_position = 2,   // ground position `frames` ahead, in the current character frame (2)
     future_direction = 3,  // facing direction `frames` ahead, in the current character frame (2)
+    learned_code = 4,      // the learned encoder's code of the frame (`index` values: the code size)
 };
 
 struct feature_term {
@@ -36,6 +38,7 @@ struct feature_term {
     std::uint32_t index = 0;  // the joint (joint terms) or the frame offset (future terms)
 
     constexpr std::size_t dimension() const noexcept {
+        if (kind == feature_term_kind::learned_code) return index;
         return kind == feature_term_kind::joint_position || kind == feature_term_kind::joint_velocity ? 3 : 2;
     }
     friend bool operator==(const feature_term&, const feature_term&) = default;
@@ -83,6 +86,13 @@ struct feature_layout {
                     h = std::max(h, t.index);
         return h;
     }
+    /// The size of the learned code the layout reads (0: no learned term).
+    std::size_t learned_code_size() const noexcept {
+        for (const auto& g : groups)
+            for (const auto& t : g.terms)
+                if (t.kind == feature_term_kind::learned_code) return t.index;
+        return 0;
+    }
     friend bool operator==(const feature_layout&, const feature_layout&) = default;
 };
 
@@ -118,9 +128,12 @@ concept feature_extractor = requires(const E& e, const clip_kinematics& k, std::
     e.extract(k, frame, out);
 };
 
-/// Evaluates a layout: the raw (not normalised) features of one frame.
+/// Evaluates a layout: the raw (not normalised) features of one frame. `learned` holds the clip's
+/// learned codes (frame-major, learned_code_size() per frame; pose_window_encoder::encode), read by
+/// a learned_code term; without them such a term is zeros.
 struct layout_extractor {
     const feature_layout* layout;
+    std::span<const float> learned = {};
 
     std::size_t dimension() const noexcept { return layout->dimension(); }
 
@@ -143,6 +156,10 @@ struct layout_extractor {
                     break;
                 case feature_term_kind::future_direction:
                     put2(cf.ground_direction_to_local(k.frames[std::min<std::size_t>(f + t.index, last)].facing));
+                    break;
+                case feature_term_kind::learned_code:
+                    for (std::size_t i = 0; i < t.index; ++i)
+                        out[o++] = learned.size() >= (f + 1) * t.index ? learned[f * t.index + i] : 0.0f;
                     break;
                 }
             }
