@@ -8,6 +8,7 @@
 
 #include <doctest/doctest.h>
 
+#include <cstring>
 #include <random>
 #include <set>
 
@@ -317,6 +318,23 @@ TEST_CASE("a database whose layout has a learned group needs its encoder, of the
         FAIL("no error");
     } catch (const s2m::error& e) {
         CHECK(std::string(e.what()).find("a layout has at most one learned_code term") != std::string::npos);
+    }
+}
+
+TEST_CASE("a broken encoder inside a database file is an error naming the LENC section") {
+    std::string bytes = serialize_database(learned_database());
+    const auto at = bytes.find("s2m-pose-window-encoder-1");
+    REQUIRE(at != std::string::npos);
+    bytes[at] = 'x';  // the encoder's format, with the checksum made valid again
+    const std::uint64_t sum = XXH3_64bits(bytes.data() + db_format::header_size, bytes.size() - db_format::header_size);
+    std::memcpy(bytes.data() + 24, &sum, 8);
+    try {
+        (void)load_database(bytes, "db.s2mdb");
+        FAIL("no error");
+    } catch (const s2m::error& e) {
+        const std::string what = e.what();
+        CHECK(what.rfind("db.s2mdb@", 0) == 0);
+        CHECK(what.find(" (LENC): /__metadata__/format: 'x2m-pose-window-encoder-1' is not") != std::string::npos);
     }
 }
 

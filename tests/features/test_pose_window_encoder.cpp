@@ -151,6 +151,9 @@ TEST_CASE("pose window encoder: bad files are errors naming the field") {
     meta["offsets"] = "[-1, 0.5]";
     CHECK(error_of(tiny_file(tiny_tensors(), meta)) ==
           "enc.safetensors: /__metadata__/offsets: must be an array of integers within +-1000 (frames)");
+    meta["offsets"] = "[18446744073709551615]";  // -1 if it wrapped to int64
+    CHECK(error_of(tiny_file(tiny_tensors(), meta)) ==
+          "enc.safetensors: /__metadata__/offsets: must be an array of integers within +-1000 (frames)");
     meta["offsets"] = "[99999999999]";
     CHECK(error_of(tiny_file(tiny_tensors(), meta)) ==
           "enc.safetensors: /__metadata__/offsets: must be an array of integers within +-1000 (frames)");

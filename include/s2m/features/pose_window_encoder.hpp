@@ -168,8 +168,10 @@ private:
         std::vector<T> out;
         for (const auto& v : j) {
             if constexpr (std::is_same_v<T, int>) {
-                if (!v.is_number_integer() || v.get<std::int64_t>() < -1000 || v.get<std::int64_t>() > 1000)
-                    throw error::at_pointer(st.name(), ptr, "must be an array of integers within +-1000 (frames)");
+                // An unsigned above INT64_MAX must not wrap into range.
+                const bool in_range = v.is_number_unsigned() ? v.get<std::uint64_t>() <= 1000
+                                      : v.is_number_integer() && v.get<std::int64_t>() >= -1000 && v.get<std::int64_t>() <= 1000;
+                if (!in_range) throw error::at_pointer(st.name(), ptr, "must be an array of integers within +-1000 (frames)");
                 out.push_back(int(v.get<std::int64_t>()));
             } else {
                 if (!v.is_string()) throw error::at_pointer(st.name(), ptr, "must be an array of strings");
