@@ -157,10 +157,11 @@ struct layout_extractor {
                 case feature_term_kind::future_direction:
                     put2(cf.ground_direction_to_local(k.frames[std::min<std::size_t>(f + t.index, last)].facing));
                     break;
-                case feature_term_kind::learned_code:
-                    for (std::size_t i = 0; i < t.index; ++i)
-                        out[o++] = learned.size() >= (f + 1) * t.index ? learned[f * t.index + i] : 0.0f;
+                case feature_term_kind::learned_code: {
+                    const bool have = learned.size() >= (f + 1) * t.index;
+                    for (std::size_t i = 0; i < t.index; ++i) out[o++] = have ? learned[f * t.index + i] : 0.0f;
                     break;
+                }
                 }
             }
         }

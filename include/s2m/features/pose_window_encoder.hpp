@@ -14,19 +14,16 @@
 #include <s2m/core/error.hpp>
 #include <s2m/core/skeleton.hpp>
 #include <s2m/features/kinematics.hpp>
+#include <s2m/io/file.hpp>
 #include <s2m/nn/gemm.hpp>
 #include <s2m/nn/safetensors.hpp>
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cerrno>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <span>
 #include <string>
 #include <type_traits>
@@ -89,10 +86,7 @@ public:
     }
 
     static pose_window_encoder load(const std::filesystem::path& path) {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) throw error(path.string(), std::string("cannot open: ") + std::strerror(errno));
-        std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        return parse(std::move(bytes), path.string());
+        return parse(io::read_file(path), path.string());
     }
 
     std::size_t input_size() const noexcept { return offsets_.size() * joints_.size() * 3; }
