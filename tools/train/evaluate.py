@@ -26,6 +26,9 @@ Metrics over the n generated frames, as in Qin et al.'s benchmark code:
   Differences from Qin et al.: the skeleton is Bandai's 21 joints (joint_Root dropped), +z is forward,
   the windows have no extra frame after the target (no post-processing), and the z-score statistics come
   from this train split.
+  Per axis: L2P's squared z-scored errors summed over joints per axis (x lateral, y up, z forward),
+        averaged over frames and windows; the markdown gives each model's as a fraction of SLERP's,
+        which shows what the model has not learned yet (the z-scores weigh the narrow axes most).
   Foot skating: over the generated frames where a Toes joint is below 0.05 m in this and the previous
   frame, the fraction where it moved more than 0.025 m horizontally; counts pooled over windows per foot,
   then averaged over both feet (the spec's measure, include/s2m/metrics/quality.hpp).
@@ -121,6 +124,7 @@ def state_to_quats(win, state):
 class Accumulator:
     def __init__(self):
         self.l2p, self.l2q, self.count = 0.0, 0.0, 0
+        self.sq_axis = np.zeros(3)  # squared z-scored position error per axis (x lateral, y up, z forward), summed
         self.npss_num, self.npss_den = 0.0, 0.0
         self.contact, self.slid = np.zeros(2), np.zeros(2)
 
@@ -129,7 +133,8 @@ class Accumulator:
         c = max(self.count, 1)
         return {"L2P": self.l2p / c, "L2Q": self.l2q / c,
                 "NPSS": self.npss_num / self.npss_den if self.npss_den else 0.0,
-                "foot_skating": float(np.mean(ratio)), "windows": self.count}
+                "foot_skating": float(np.mean(ratio)), "windows": self.count,
+                "L2P_sq_axis": [float(v) / c for v in self.sq_axis]}
 
 
 def skating_counts(gp, t0, t1, acc):
@@ -168,6 +173,7 @@ def measure(win, quats, hips, bench_mean, bench_std, acc):
     zp = (gp_p - shift[:, None, None] - bench_mean) / bench_std
     zt = (gp_t - shift[:, None, None] - bench_mean) / bench_std
     acc.l2p += float((zp[:, sl] - zt[:, sl]).flatten(2).norm(dim=-1).mean(1).sum())
+    acc.sq_axis += (zp[:, sl] - zt[:, sl]).square().sum(2).mean(1).sum(0).double().numpy()
     qp = B.remove_quat_discontinuities(gq_p, dim=1)
     qt = B.remove_quat_discontinuities(gq_t, dim=1)
     # the same hemisphere as the ground truth at the last context frame (known, so equal up to rounding)
@@ -270,6 +276,14 @@ def markdown(report):
         lines.append("L2P of SLERP's: " + ", ".join(
             f"{m}: " + " / ".join(f"{r['benchmark'][str(n)][m]['L2P'] / r['benchmark'][str(n)]['slerp']['L2P']:.3f}" for n in LENGTHS)
             for m in names if m != "slerp") + f" (at {', '.join(map(str, LENGTHS))} frames)\n")
+        lines.append("Where L2P's error lies: the squared z-scored position error per axis (x lateral, y up, z forward), "
+                     "of SLERP's on the same axis, at " + ", ".join(map(str, MIDDLE_LENGTHS)) + " frames: " + "; ".join(
+            f"{m}: " + ", ".join("/".join(f"{a / b:.2f}" for a, b in zip(r['benchmark'][str(n)][m]['L2P_sq_axis'],
+                                                                       r['benchmark'][str(n)]['slerp']['L2P_sq_axis']))
+                                 for n in MIDDLE_LENGTHS)
+            for m in names if m != "slerp") + ". SLERP's own split x/y/z: " + ", ".join(
+            "/".join(f"{v / sum(r['benchmark'][str(n)]['slerp']['L2P_sq_axis']):.2f}" for v in r['benchmark'][str(n)]['slerp']['L2P_sq_axis'])
+            for n in MIDDLE_LENGTHS) + "\n")
     return "\n".join(lines)
 
 

@@ -207,7 +207,8 @@ def atomic_save(obj, path):
 
 def export(model, ckpt, path_base, onnx=False):
     layout = W.state_layout(ckpt["mean"], ckpt["std"], ckpt["skeleton"])
-    training = {"model": ckpt["arch"]["model"], "windows_seen": ckpt["windows"], "steps": ckpt["steps"],
+    training = {"model": ckpt["arch"]["model"], "passes_trained": ckpt["arch"].get("passes_trained", "all"),
+                "windows_seen": ckpt["windows"], "steps": ckpt["steps"],
                 "batch": ckpt["arch"]["batch"], "data": "Bandai train split (data README), packed by tools/train/pack.py",
                 "parameters": sum(p.numel() for p in model.parameters())}
     tmp = path_base + ".safetensors.partial-train"
