@@ -247,10 +247,11 @@ def main():
                     help="the FK position term in meters (default), or z-scored per joint and coordinate by L2P's statistics "
                          "(bench, weight 0.45, threshold 0.1; at 50k windows of the context model no better in L2P's mean and "
                          "worse in L2Q, NPSS, skating and meters)")
-    ap.add_argument("--passes-trained", choices=["one", "all"], default="one",
-                    help="with r > 1 passes: train one pass per batch, drawn with weights 1:2:3, the passes before it "
-                         "without gradient (default; about 2.3x the windows per second), or all r passes of every batch "
-                         "with those loss weights")
+    ap.add_argument("--passes-trained", choices=["one", "all"], default="all",
+                    help="with r > 1 passes: all r passes of every batch, end to end, loss weights 1:2:3 (default; what "
+                         "data/pmt.safetensors was trained with), or one pass per batch, drawn with those weights, the "
+                         "passes before it without gradient (about 2x the windows per second, but pass 0 gets a sixth of "
+                         "the batches and the model fell far behind per window)")
     ap.add_argument("--first-pass-windows", type=int, default=40000,
                     help="with --passes-trained one: train only the first pass (every frame to generate hidden) for this "
                          "many windows first (a curriculum: at 36k windows of 1:2:3 sampling from the start the network "
