@@ -172,8 +172,9 @@ def measure(win, quats, hips, bench_mean, bench_std, acc):
     gq_t, gp_t = win.gq, win.gp
     zp = (gp_p - shift[:, None, None] - bench_mean) / bench_std
     zt = (gp_t - shift[:, None, None] - bench_mean) / bench_std
-    acc.l2p += float((zp[:, sl] - zt[:, sl]).flatten(2).norm(dim=-1).mean(1).sum())
-    acc.sq_axis += (zp[:, sl] - zt[:, sl]).square().sum(2).mean(1).sum(0).double().numpy()
+    dz = zp[:, sl] - zt[:, sl]  # [B, n, J, 3]
+    acc.l2p += float(dz.flatten(2).norm(dim=-1).mean(1).sum())
+    acc.sq_axis += dz.square().sum(2).mean(1).sum(0).double().numpy()
     qp = B.remove_quat_discontinuities(gq_p, dim=1)
     qt = B.remove_quat_discontinuities(gq_t, dim=1)
     # the same hemisphere as the ground truth at the last context frame (known, so equal up to rounding)
@@ -276,14 +277,17 @@ def markdown(report):
         lines.append("L2P of SLERP's: " + ", ".join(
             f"{m}: " + " / ".join(f"{r['benchmark'][str(n)][m]['L2P'] / r['benchmark'][str(n)]['slerp']['L2P']:.3f}" for n in LENGTHS)
             for m in names if m != "slerp") + f" (at {', '.join(map(str, LENGTHS))} frames)\n")
+        def axes(m, n):
+            return r["benchmark"][str(n)][m]["L2P_sq_axis"]
+
+        def ratios(num, den):
+            return "/".join(f"{a / b:.2f}" for a, b in zip(num, den))
+
         lines.append("Where L2P's error lies: the squared z-scored position error per axis (x lateral, y up, z forward), "
                      "of SLERP's on the same axis, at " + ", ".join(map(str, MIDDLE_LENGTHS)) + " frames: " + "; ".join(
-            f"{m}: " + ", ".join("/".join(f"{a / b:.2f}" for a, b in zip(r['benchmark'][str(n)][m]['L2P_sq_axis'],
-                                                                       r['benchmark'][str(n)]['slerp']['L2P_sq_axis']))
-                                 for n in MIDDLE_LENGTHS)
+            f"{m}: " + ", ".join(ratios(axes(m, n), axes("slerp", n)) for n in MIDDLE_LENGTHS)
             for m in names if m != "slerp") + ". SLERP's own split x/y/z: " + ", ".join(
-            "/".join(f"{v / sum(r['benchmark'][str(n)]['slerp']['L2P_sq_axis']):.2f}" for v in r['benchmark'][str(n)]['slerp']['L2P_sq_axis'])
-            for n in MIDDLE_LENGTHS) + "\n")
+            ratios(axes("slerp", n), [sum(axes("slerp", n))] * 3) for n in MIDDLE_LENGTHS) + "\n")
     return "\n".join(lines)
 
 
