@@ -12,7 +12,8 @@ Benchmark windows (Qin et al. 2022 / Harvey et al. 2020 style): in every test ta
 frames (10 context + 70 + 1 target) starting at frames 0, 40, 80, ... (offset k = 40, Qin et al.'s
 LAFAN1 benchmark offset; takes shorter than 81 frames give none); for a transition length n the
 window's first 10 + n + 1 frames are used, so every length sees the same starts. All windows are used
-(no subsampling; --max-windows N keeps N evenly spaced ones per part).
+(no subsampling; --max-windows N keeps N evenly spaced ones per part). A model trained on shorter
+transitions only (train.py --max-transition) gets "-" for the lengths beyond its range.
 
 Metrics over the n generated frames, as in Qin et al.'s benchmark code:
   L2P   global joint positions (21 joints, FK) in the "mean-centred" frame of the window (its mean Hips
@@ -80,13 +81,14 @@ def load_model(path):
         m = TR.build_model(ck["arch"])
         m.load_state_dict(ck["model"])
         mean, std = ck["mean"], ck["std"]
-        info = {"windows_seen": ck["windows"], "model": ck["arch"]["model"]}
+        info = {"windows_seen": ck["windows"], "model": ck["arch"]["model"],
+                "max_transition": ck["arch"].get("max_transition", W.MAX_TRANSITION)}
     else:
         m = M.load(path)
         _, meta = M.read_safetensors(path)
         layout = json.loads(meta["state_layout"])
         mean, std = np.array(layout["mean"], np.float32), np.array(layout["std"], np.float32)
-        info = json.loads(meta.get("training", "{}"))
+        info = dict(json.loads(meta.get("training", "{}")), max_transition=layout["transition_frames"][1])
     m.eval()
     return name, m, torch.tensor(np.asarray(mean)), torch.tensor(np.asarray(std)), sum(p.numel() for p in m.parameters()), info
 
@@ -190,7 +192,9 @@ def measure(win, quats, hips, bench_mean, bench_std, acc):
 
 def methods_for(win, models):
     out = {"slerp": (win.pq, win.ph), "inertial": inertial(win)}
-    for name, m, mean, std, _, _ in models:
+    for name, m, mean, std, _, info in models:
+        if win.n > info["max_transition"]:  # trained on shorter transitions only: no entry ("-")
+            continue
         x = torch.cat([(win.placeholder - mean) / std, win.x[..., -1:]], dim=-1)
         with torch.no_grad():
             st = m(x) * std + mean
@@ -251,11 +255,16 @@ def markdown(report):
         lines.append("| Frames | Param | " + " | ".join(f"L2P {n}" for n in LENGTHS) + " | " +
                      " | ".join(f"L2Q {n}" for n in LENGTHS) + " | Mean |")
         lines.append("|---|---:|" + "---:|" * (2 * len(LENGTHS) + 1))
+        def cell(m, n, key, fmt):
+            e = r["benchmark"][str(n)].get(m)
+            return format(e[key], fmt) if e else "-"
+
         for m in names:
-            p = [r["benchmark"][str(n)][m]["L2P"] for n in LENGTHS]
-            q = [r["benchmark"][str(n)][m]["L2Q"] for n in LENGTHS]
+            p = [r["benchmark"][str(n)].get(m, {}).get("L2P") for n in LENGTHS]
+            q = [r["benchmark"][str(n)].get(m, {}).get("L2Q") for n in LENGTHS]
             pc = f"{params[m] / 1e6:.2f}M" if params.get(m) else "-"
-            lines.append(f"| {m} | {pc} | " + " | ".join(f"{v:.3f}" for v in p + q) + f" | {np.mean(p + q):.3f} |")
+            mean_ = f"{np.mean(p + q):.3f}" if None not in p + q else "-"
+            lines.append(f"| {m} | {pc} | " + " | ".join("-" if v is None else f"{v:.3f}" for v in p + q) + f" | {mean_} |")
         lines.append("")
         lines.append("| NPSS / foot skating | " + " | ".join(f"NPSS {n}" for n in LENGTHS) + " | " +
                      " | ".join(f"skate {n}" for n in LENGTHS) + " |")
@@ -264,8 +273,8 @@ def markdown(report):
             if m == "ground_truth":
                 npss_ = ["-"] * len(LENGTHS)
             else:
-                npss_ = [f"{r['benchmark'][str(n)][m]['NPSS']:.4f}" for n in LENGTHS]
-            sk = [f"{r['benchmark'][str(n)][m]['foot_skating']:.3f}" for n in LENGTHS]
+                npss_ = [cell(m, n, "NPSS", ".4f") for n in LENGTHS]
+            sk = [cell(m, n, "foot_skating", ".3f") for n in LENGTHS]
             lines.append(f"| {m} | " + " | ".join(npss_ + sk) + " |")
         lines.append("")
         lines.append("| middle gap, mean joint error (m) [of SLERP] | " + " | ".join(f"{n} frames" for n in MIDDLE_LENGTHS) + " |")
@@ -274,8 +283,12 @@ def markdown(report):
             lines.append(f"| {m} | " + " | ".join(
                 f"{r['middle_gap'][str(n)][m]['m']:.4f} [{r['middle_gap'][str(n)][m]['of_slerp']:.3f}]" for n in MIDDLE_LENGTHS) + " |")
         lines.append("")
+        def of_slerp(m, n):
+            e = r["benchmark"][str(n)].get(m)
+            return f"{e['L2P'] / r['benchmark'][str(n)]['slerp']['L2P']:.3f}" if e else "-"
+
         lines.append("L2P of SLERP's: " + ", ".join(
-            f"{m}: " + " / ".join(f"{r['benchmark'][str(n)][m]['L2P'] / r['benchmark'][str(n)]['slerp']['L2P']:.3f}" for n in LENGTHS)
+            f"{m}: " + " / ".join(of_slerp(m, n) for n in LENGTHS)
             for m in names if m != "slerp") + f" (at {', '.join(map(str, LENGTHS))} frames)\n")
         def axes(m, n):
             return r["benchmark"][str(n)][m]["L2P_sq_axis"]

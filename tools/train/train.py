@@ -15,7 +15,7 @@ Models (same size and windows; only the schedule of the attention mask differs):
            encoder the issue measured); at equal windows it learns as the Context Transformer does
 
 Windows (tools/train/windows.py): 10 context frames, n frames to generate drawn uniformly from 5..70
-per batch (so a batch has one shape, T = n + 11 tokens), one target frame; canonical frame; the frames
+(5..--max-transition) per batch (so a batch has one shape, T = n + 11 tokens), one target frame; canonical frame; the frames
 to generate start as SLERP / linear interpolation; features normalised by the train set's mean/std.
 Each network predicts a residual over its pass's input, with the output layer initialised to zero:
 before training it reproduces the interpolation exactly.
@@ -206,7 +206,7 @@ def atomic_save(obj, path):
 
 
 def export(model, ckpt, path_base, onnx=False):
-    layout = W.state_layout(ckpt["mean"], ckpt["std"], ckpt["skeleton"])
+    layout = W.state_layout(ckpt["mean"], ckpt["std"], ckpt["skeleton"], ckpt["arch"].get("max_transition", W.MAX_TRANSITION))
     training = {"model": ckpt["arch"]["model"], "passes_trained": ckpt["arch"].get("passes_trained", "all"),
                 "windows_seen": ckpt["windows"], "steps": ckpt["steps"],
                 "batch": ckpt["arch"]["batch"], "data": "Bandai train split (data README), packed by tools/train/pack.py",
@@ -256,6 +256,10 @@ def main():
                     help="with --passes-trained one: train only the first pass (every frame to generate hidden) for this "
                          "many windows first (a curriculum: at 36k windows of 1:2:3 sampling from the start the network "
                          "was still at the interpolation's error, while the first pass alone leaves it after 10-20k)")
+    ap.add_argument("--max-transition", type=int, default=W.MAX_TRANSITION,
+                    help=f"the longest transition trained (frames, {W.MIN_TRANSITION + 10}..{W.MAX_TRANSITION}; default "
+                         f"{W.MAX_TRANSITION}): shorter only to reproduce the issue's reference encoder (45, T = 56); "
+                         "the network keeps the 81-token tables, and the weights' metadata records the range")
     ap.add_argument("--onnx", action="store_true", help="also write DIR/NAME.onnx at the end")
     ap.add_argument("--export-only", action="store_true", help="load the checkpoint, write the weights (+ ONNX), stop")
     a = ap.parse_args()
@@ -268,6 +272,10 @@ def main():
 
     arch = dict(model=a.model, d_model=a.d_model, layers=a.layers, heads=a.heads, ffn=a.ffn, kpe_hidden=a.kpe_hidden, batch=a.batch,
                 pos_space=a.pos_space, passes_trained=a.passes_trained if MODELS[a.model]["iterations"] > 1 else "all")
+    if not W.MIN_TRANSITION + 10 <= a.max_transition <= W.MAX_TRANSITION:
+        ap.error(f"--max-transition must be in {W.MIN_TRANSITION + 10}..{W.MAX_TRANSITION}")
+    if a.max_transition != W.MAX_TRANSITION:  # absent in older checkpoints: the full range
+        arch["max_transition"] = a.max_transition
     if arch["passes_trained"] == "one":
         arch["first_pass_windows"] = a.first_pass_windows
     ck = load_checkpoint(ck_path) if os.path.exists(ck_path) else None
@@ -312,7 +320,9 @@ def main():
             torch.cuda.set_rng_state(ck["rng_cuda"])
         windows, steps, log = ck["windows"], ck["steps"], ck["log"]
         sched = dict(ck["schedule"], horizon=a.windows)
-    validation = Validation(val_takes, mean, std, torch.tensor(z["bench_std"], device=dev))
+    max_transition = arch.get("max_transition", W.MAX_TRANSITION)
+    validation = Validation(val_takes, mean, std, torch.tensor(z["bench_std"], device=dev),
+                            lengths=[n for n in (15, 30, 45) if n <= max_transition])
     nparams = sum(p.numel() for p in model.parameters())
     print(json.dumps({"model": arch, "parameters": nparams, "train_takes": len(takes.names), "train_frames": takes.frames,
                       "val_takes": len(val_takes.names), "windows_seen": windows, "target_windows": a.windows,
@@ -341,7 +351,7 @@ def main():
         if a.minutes and time.time() - t_start > a.minutes * 60:
             stop_reason = "minutes"
             break
-        n = int(rng.integers(W.MIN_TRANSITION, W.MAX_TRANSITION + 1))
+        n = int(rng.integers(W.MIN_TRANSITION, max_transition + 1))
         t = W.CONTEXT + n + 1
         starts = takes.sample_starts(t, a.batch, rng)
         q, h, c = takes.gather(starts, t)

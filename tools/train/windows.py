@@ -223,14 +223,14 @@ def normalisation(takes, windows_per_take_step=20, t=MAX_TOKENS, seed=0):
     return mean.float().numpy(), std.float().numpy(), len(starts)
 
 
-def state_layout(mean, std, skeleton):
+def state_layout(mean, std, skeleton, max_transition=MAX_TRANSITION):
     """The JSON "state_layout" metadata: everything needed to build the network's input and read its
     output without this code."""
     return {
         "version": 1,
         "fps": B.FPS,
         "context_frames": CONTEXT,
-        "transition_frames": [MIN_TRANSITION, MAX_TRANSITION],
+        "transition_frames": [MIN_TRANSITION, max_transition],
         "target_frames": 1,
         "window": "T = context_frames + n + 1 frames: context (known), n to generate, one target (known)",
         "joints": list(skeleton["names"]),
