@@ -125,10 +125,11 @@ def pass_weights(r):
     return [v / sum(w) for v in w]
 
 
-def window_losses(win, outs, mean, std, weights=LOSS_WEIGHTS, pos_scale=None, pass_w=None):
+def window_losses(win, outs, mean, std, weights=LOSS_WEIGHTS, pos_scale=None, pass_w=None, beta=BETA):
     """outs: list of the passes' normalised outputs [B, T, S], pass_w their weights (default
     pass_weights) -> (total, dict of the last output's terms). pos_scale [J, 3]: the position term's
-    errors are divided by it (None: meters)."""
+    errors are divided by it (None: meters). beta: the smooth-L1 threshold of the rotation, root and
+    meter position terms."""
     t = win.x.shape[1]
     sl = slice(W.CONTEXT, t - 1)
     gt = win.state
@@ -140,10 +141,10 @@ def window_losses(win, outs, mean, std, weights=LOSS_WEIGHTS, pos_scale=None, pa
         vel = gp[:, W.CONTEXT:] - gp[:, W.CONTEXT - 1:-1]
         c = st[:, W.CONTEXT:, W.CONTACT].detach().clamp(0, 1)
         terms = {
-            "rot": F.smooth_l1_loss(st[:, sl, W.ROT], gt[:, sl, W.ROT], beta=BETA),
-            "root": F.smooth_l1_loss(st[:, sl, W.ROOT], gt[:, sl, W.ROOT], beta=BETA),
+            "rot": F.smooth_l1_loss(st[:, sl, W.ROT], gt[:, sl, W.ROT], beta=beta),
+            "root": F.smooth_l1_loss(st[:, sl, W.ROOT], gt[:, sl, W.ROOT], beta=beta),
             "contact": F.l1_loss(st[:, sl, W.CONTACT], gt[:, sl, W.CONTACT]),
-            "pos": (F.smooth_l1_loss(gp[:, sl], win.gp[:, sl], beta=BETA) if pos_scale is None else
+            "pos": (F.smooth_l1_loss(gp[:, sl], win.gp[:, sl], beta=beta) if pos_scale is None else
                     F.smooth_l1_loss(gp[:, sl] / pos_scale, win.gp[:, sl] / pos_scale, beta=BETA_Z)),
             "smooth": F.l1_loss(vel, gvel),
             "foot": (c[..., None] * vel[:, :, CONTACT_IDX]).abs().mean(),
@@ -256,6 +257,12 @@ def main():
                     help="with --passes-trained one: train only the first pass (every frame to generate hidden) for this "
                          "many windows first (a curriculum: at 36k windows of 1:2:3 sampling from the start the network "
                          "was still at the interpolation's error, while the first pass alone leaves it after 10-20k)")
+    ap.add_argument("--schedule-windows", type=int, default=0,
+                    help="end the cosine schedule here instead of at --windows (a short probe on a long run's schedule: "
+                         "its numbers at --windows compare with that run's log at the same count)")
+    ap.add_argument("--loss-weight", action="append", default=[], metavar="TERM=W",
+                    help=f"override one loss weight (terms {', '.join(LOSS_WEIGHTS)}; 0 drops the term); recorded in the checkpoint")
+    ap.add_argument("--loss-beta", type=float, default=BETA, help=f"smooth-L1 threshold in meters and 6D units (default {BETA})")
     ap.add_argument("--max-transition", type=int, default=W.MAX_TRANSITION,
                     help=f"the longest transition trained (frames, {W.MIN_TRANSITION + 10}..{W.MAX_TRANSITION}; default "
                          f"{W.MAX_TRANSITION}): shorter only to reproduce the issue's reference encoder (45, T = 56); "
@@ -276,6 +283,16 @@ def main():
         ap.error(f"--max-transition must be in {W.MIN_TRANSITION + 10}..{W.MAX_TRANSITION}")
     if a.max_transition != W.MAX_TRANSITION:  # absent in older checkpoints: the full range
         arch["max_transition"] = a.max_transition
+    loss_weights = dict(LOSS_WEIGHTS)
+    for kv in a.loss_weight:
+        k, _, v = kv.partition("=")
+        if k not in LOSS_WEIGHTS or not v:
+            ap.error(f"--loss-weight {kv}: expected TERM=W with TERM one of {', '.join(LOSS_WEIGHTS)}")
+        loss_weights[k] = float(v)
+    if loss_weights != LOSS_WEIGHTS:  # recorded only when changed, so older checkpoints resume as they are
+        arch["loss_weights"] = loss_weights
+    if a.loss_beta != BETA:
+        arch["loss_beta"] = a.loss_beta
     if arch["passes_trained"] == "one":
         arch["first_pass_windows"] = a.first_pass_windows
     ck = load_checkpoint(ck_path) if os.path.exists(ck_path) else None
@@ -301,7 +318,8 @@ def main():
     std = torch.tensor(std_np, device=dev)
     parents = takes.skeleton["parents"]
     pos_space = arch.get("pos_space", "meters")
-    weights = dict(LOSS_WEIGHTS)
+    weights = dict(arch.get("loss_weights", LOSS_WEIGHTS))
+    beta = arch.get("loss_beta", BETA)
     pos_scale = None
     if pos_space == "bench":
         pos_scale = torch.tensor(z["bench_std"], device=dev)
@@ -310,7 +328,7 @@ def main():
     rng = np.random.default_rng(a.seed)
     torch.manual_seed(a.seed)
     windows, steps, log = 0, 0, []
-    sched = dict(peak=a.lr, warmup=a.warmup, horizon=a.windows)
+    sched = dict(peak=a.lr, warmup=a.warmup, horizon=a.schedule_windows or a.windows)
     if ck:
         model.load_state_dict(ck["model"])
         opt.load_state_dict(ck["optimizer"])
@@ -319,7 +337,7 @@ def main():
         if dev.type == "cuda" and ck.get("rng_cuda") is not None:
             torch.cuda.set_rng_state(ck["rng_cuda"])
         windows, steps, log = ck["windows"], ck["steps"], ck["log"]
-        sched = dict(ck["schedule"], horizon=a.windows)
+        sched = dict(ck["schedule"], horizon=a.schedule_windows or a.windows)
     max_transition = arch.get("max_transition", W.MAX_TRANSITION)
     validation = Validation(val_takes, mean, std, torch.tensor(z["bench_std"], device=dev),
                             lengths=[n for n in (15, 30, 45) if n <= max_transition])
@@ -360,9 +378,9 @@ def main():
             g["lr"] = lr_at(windows, sched["horizon"], sched["peak"], sched["warmup"])
         outs, pw = train_outputs(model, win.x, arch.get("passes_trained", "all"), rng,
                                  first_pass_only=windows < arch.get("first_pass_windows", 0))
-        loss, terms = window_losses(win, outs, mean, std, weights, pos_scale, pw)
+        loss, terms = window_losses(win, outs, mean, std, weights, pos_scale, pw, beta)
         with torch.no_grad():  # the placeholder's position term on the same batch: progress independent of n
-            terms["pos_vs_slerp"] = terms["pos"] / max(window_losses(win, [win.x[..., :-1]], mean, std, weights, pos_scale)[1]["pos"], 1e-9)
+            terms["pos_vs_slerp"] = terms["pos"] / max(window_losses(win, [win.x[..., :-1]], mean, std, weights, pos_scale, beta=beta)[1]["pos"], 1e-9)
         opt.zero_grad(set_to_none=True)
         loss.backward()
         torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
