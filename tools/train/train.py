@@ -15,8 +15,9 @@ Models (same size and windows; only the schedule of the attention mask differs):
            encoder the issue measured); at equal windows it learns as the Context Transformer does
 
 Windows (tools/train/windows.py): 10 context frames, n frames to generate drawn uniformly from 5..70
-(5..--max-transition) per batch (so a batch has one shape, T = n + 11 tokens), one target frame; canonical frame; the frames
-to generate start as SLERP / linear interpolation; features normalised by the train set's mean/std.
+(5..--max-transition) per batch (so a batch has one shape, T = n + 11 tokens), one target frame;
+canonical frame; the frames to generate start as SLERP / linear interpolation; features normalised by
+the train set's mean/std.
 Each network predicts a residual over its pass's input, with the output layer initialised to zero:
 before training it reproduces the interpolation exactly.
 
