@@ -82,7 +82,7 @@ def load_model(path):
         m.load_state_dict(ck["model"])
         mean, std = ck["mean"], ck["std"]
         info = {"windows_seen": ck["windows"], "model": ck["arch"]["model"],
-                "max_transition": ck["arch"].get("max_transition", W.MAX_TRANSITION)}
+                "max_transition": TR.max_transition_of(ck["arch"])}
     else:
         m = M.load(path)
         _, meta = M.read_safetensors(path)
@@ -255,13 +255,16 @@ def markdown(report):
         lines.append("| Frames | Param | " + " | ".join(f"L2P {n}" for n in LENGTHS) + " | " +
                      " | ".join(f"L2Q {n}" for n in LENGTHS) + " | Mean |")
         lines.append("|---|---:|" + "---:|" * (2 * len(LENGTHS) + 1))
+        def entry(m, n):  # None where the model was not trained on n frames
+            return r["benchmark"][str(n)].get(m)
+
         def cell(m, n, key, fmt):
-            e = r["benchmark"][str(n)].get(m)
+            e = entry(m, n)
             return format(e[key], fmt) if e else "-"
 
         for m in names:
-            p = [r["benchmark"][str(n)].get(m, {}).get("L2P") for n in LENGTHS]
-            q = [r["benchmark"][str(n)].get(m, {}).get("L2Q") for n in LENGTHS]
+            p = [(entry(m, n) or {}).get("L2P") for n in LENGTHS]
+            q = [(entry(m, n) or {}).get("L2Q") for n in LENGTHS]
             pc = f"{params[m] / 1e6:.2f}M" if params.get(m) else "-"
             mean_ = f"{np.mean(p + q):.3f}" if None not in p + q else "-"
             lines.append(f"| {m} | {pc} | " + " | ".join("-" if v is None else f"{v:.3f}" for v in p + q) + f" | {mean_} |")
@@ -284,8 +287,8 @@ def markdown(report):
                 f"{r['middle_gap'][str(n)][m]['m']:.4f} [{r['middle_gap'][str(n)][m]['of_slerp']:.3f}]" for n in MIDDLE_LENGTHS) + " |")
         lines.append("")
         def of_slerp(m, n):
-            e = r["benchmark"][str(n)].get(m)
-            return f"{e['L2P'] / r['benchmark'][str(n)]['slerp']['L2P']:.3f}" if e else "-"
+            e = entry(m, n)
+            return f"{e['L2P'] / entry('slerp', n)['L2P']:.3f}" if e else "-"
 
         lines.append("L2P of SLERP's: " + ", ".join(
             f"{m}: " + " / ".join(of_slerp(m, n) for n in LENGTHS)

@@ -84,6 +84,11 @@ def load_checkpoint(path):
         return torch.load(path, map_location="cpu")
 
 
+def max_transition_of(arch):
+    """The longest transition a checkpoint's model was trained on (older checkpoints: the full range)."""
+    return arch.get("max_transition", W.MAX_TRANSITION)
+
+
 def build_model(arch):
     kind = MODELS[arch["model"]]
     m = M.ProgressiveMaskTransformer(W.STATE, d_model=arch["d_model"], heads=arch["heads"], layers=arch["layers"],
@@ -169,13 +174,13 @@ def predict(model, win, mean, std, passes=None):
 
 
 class Validation:
-    """Fixed windows from the validation takes for n = 15, 30, 45 (starts every 20 frames, at most 128
-    per length): the mean global joint position error (m) over the gap, the model's and SLERP's, their
+    """Fixed windows from the validation takes for n = 15, 30, 45 up to max_transition (starts every 20
+    frames, at most 128 per length): the mean global joint position error (m) over the gap, the model's and SLERP's, their
     ratio, and the ratio of the two's L2P (z-scored positions, evaluate.py)."""
 
-    def __init__(self, takes, mean, std, bench_std, lengths=(15, 30, 45), per_length=128):
+    def __init__(self, takes, mean, std, bench_std, max_transition=W.MAX_TRANSITION, lengths=(15, 30, 45), per_length=128):
         self.sets = []
-        for n in lengths:
+        for n in (n for n in lengths if n <= max_transition):
             t = W.CONTEXT + n + 1
             starts = np.concatenate([np.arange(s, s + l - t + 1, 20) for s, l in zip(takes.take_start, takes.take_len) if l >= t])
             starts = starts[np.linspace(0, len(starts) - 1, min(per_length, len(starts))).astype(int)]
@@ -208,7 +213,7 @@ def atomic_save(obj, path):
 
 
 def export(model, ckpt, path_base, onnx=False):
-    layout = W.state_layout(ckpt["mean"], ckpt["std"], ckpt["skeleton"], ckpt["arch"].get("max_transition", W.MAX_TRANSITION))
+    layout = W.state_layout(ckpt["mean"], ckpt["std"], ckpt["skeleton"], max_transition_of(ckpt["arch"]))
     training = {"model": ckpt["arch"]["model"], "passes_trained": ckpt["arch"].get("passes_trained", "all"),
                 "windows_seen": ckpt["windows"], "steps": ckpt["steps"],
                 "batch": ckpt["arch"]["batch"], "data": "Bandai train split (data README), packed by tools/train/pack.py",
@@ -339,9 +344,8 @@ def main():
             torch.cuda.set_rng_state(ck["rng_cuda"])
         windows, steps, log = ck["windows"], ck["steps"], ck["log"]
         sched = dict(ck["schedule"], horizon=a.schedule_windows or a.windows)
-    max_transition = arch.get("max_transition", W.MAX_TRANSITION)
-    validation = Validation(val_takes, mean, std, torch.tensor(z["bench_std"], device=dev),
-                            lengths=[n for n in (15, 30, 45) if n <= max_transition])
+    max_transition = max_transition_of(arch)
+    validation = Validation(val_takes, mean, std, torch.tensor(z["bench_std"], device=dev), max_transition)
     nparams = sum(p.numel() for p in model.parameters())
     print(json.dumps({"model": arch, "parameters": nparams, "train_takes": len(takes.names), "train_frames": takes.frames,
                       "val_takes": len(val_takes.names), "windows_seen": windows, "target_windows": a.windows,
