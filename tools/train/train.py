@@ -31,6 +31,8 @@ frame), in meters and 6D units:
   smooth-L1 threshold 0.01 (1 cm, 0.01 in 6D). With r passes each pass's output gets the loss, weight
   proportional to its index + 1 (1/6, 2/6, 3/6 for r = 3): the paper has every iteration produce a whole
   motion that the next refines but gives no weights; the last pass is what is used, so it weighs most.
+--loss-weight, --loss-beta and --squared (the mean squared error for rot, root or pos) change these
+for probes (tools/train/README.md); a checkpoint records what differs from the defaults.
 Adam (0.9, 0.999), learning rate 1e-3 after a linear warm-up over 16k windows, cosine decay to 1e-4
 at --windows; gradient norm clipped to 1; no dropout.
 
@@ -70,6 +72,7 @@ MODELS = {"full": dict(iterations=3, mask_schedule="iteration"),
           "plain": dict(iterations=1, mask_schedule="none")}
 LOSS_WEIGHTS = dict(rot=1.0, root=1.0, contact=0.1, pos=1.0, smooth=0.5, foot=0.25)
 BETA = 0.01
+SQUARABLE = ("rot", "root", "pos")  # the terms --squared can make mean squared errors
 BETA_Z = 0.1  # smooth-L1 threshold of the z-scored position term
 POS_WEIGHT_Z = 0.45  # its weight: about 1 per meter for forward errors (std 0.45 m), more sideways and up
 CONTACT_IDX = [B.JOINTS.index(n) for n in B.CONTACT_JOINTS]
@@ -131,11 +134,12 @@ def pass_weights(r):
     return [v / sum(w) for v in w]
 
 
-def window_losses(win, outs, mean, std, weights=LOSS_WEIGHTS, pos_scale=None, pass_w=None, beta=BETA):
+def window_losses(win, outs, mean, std, weights=LOSS_WEIGHTS, pos_scale=None, pass_w=None, beta=BETA, squared=()):
     """outs: list of the passes' normalised outputs [B, T, S], pass_w their weights (default
     pass_weights) -> (total, dict of the last output's terms). pos_scale [J, 3]: the position term's
     errors are divided by it (None: meters). beta: the smooth-L1 threshold of the rotation, root and
-    meter position terms."""
+    meter position terms. squared: the terms among rot, root and pos that take the mean squared error
+    instead (pos with pos_scale: L2P's own squared measure)."""
     t = win.x.shape[1]
     sl = slice(W.CONTEXT, t - 1)
     gt = win.state
@@ -147,16 +151,20 @@ def window_losses(win, outs, mean, std, weights=LOSS_WEIGHTS, pos_scale=None, pa
         vel = gp[:, W.CONTEXT:] - gp[:, W.CONTEXT - 1:-1]
         c = st[:, W.CONTEXT:, W.CONTACT].detach().clamp(0, 1)
         terms = {
-            "rot": F.smooth_l1_loss(st[:, sl, W.ROT], gt[:, sl, W.ROT], beta=beta),
-            "root": F.smooth_l1_loss(st[:, sl, W.ROOT], gt[:, sl, W.ROOT], beta=beta),
+            "rot": regression_loss(st[:, sl, W.ROT], gt[:, sl, W.ROT], beta, "rot" in squared),
+            "root": regression_loss(st[:, sl, W.ROOT], gt[:, sl, W.ROOT], beta, "root" in squared),
             "contact": F.l1_loss(st[:, sl, W.CONTACT], gt[:, sl, W.CONTACT]),
-            "pos": (F.smooth_l1_loss(gp[:, sl], win.gp[:, sl], beta=beta) if pos_scale is None else
-                    F.smooth_l1_loss(gp[:, sl] / pos_scale, win.gp[:, sl] / pos_scale, beta=BETA_Z)),
+            "pos": (regression_loss(gp[:, sl], win.gp[:, sl], beta, "pos" in squared) if pos_scale is None else
+                    regression_loss(gp[:, sl] / pos_scale, win.gp[:, sl] / pos_scale, BETA_Z, "pos" in squared)),
             "smooth": F.l1_loss(vel, gvel),
             "foot": (c[..., None] * vel[:, :, CONTACT_IDX]).abs().mean(),
         }
         total = total + pw * sum(weights[k] * v for k, v in terms.items())
     return total, {k: float(v) for k, v in terms.items()}
+
+
+def regression_loss(pred, target, beta, squared):
+    return F.mse_loss(pred, target) if squared else F.smooth_l1_loss(pred, target, beta=beta)
 
 
 def lr_at(windows, horizon, peak=1e-3, warmup=16000, floor=0.1):
@@ -252,8 +260,10 @@ def main():
     ap.add_argument("--log-seconds", type=float, default=60)
     ap.add_argument("--pos-space", choices=["bench", "meters"], default="meters",
                     help="the FK position term in meters (default), or z-scored per joint and coordinate by L2P's statistics "
-                         "(bench, weight 0.45, threshold 0.1; at 50k windows of the context model no better in L2P's mean and "
+                         "(bench, weight 0.45 times --loss-weight pos, threshold 0.1; at 50k windows of the context model no better in L2P's mean and "
                          "worse in L2Q, NPSS, skating and meters)")
+    ap.add_argument("--squared", action="append", default=[], choices=SQUARABLE,
+                    help="this term (repeatable) takes the mean squared error instead of appendix A's smooth L1")
     ap.add_argument("--passes-trained", choices=["one", "all"], default="all",
                     help="with r > 1 passes: all r passes of every batch, end to end, loss weights 1:2:3 (default; what "
                          "data/pmt.safetensors was trained with), or one pass per batch, drawn with those weights, the "
@@ -299,6 +309,8 @@ def main():
         arch["loss_weights"] = loss_weights
     if a.loss_beta != BETA:
         arch["loss_beta"] = a.loss_beta
+    if a.squared:
+        arch["squared"] = sorted(set(a.squared))
     if arch["passes_trained"] == "one":
         arch["first_pass_windows"] = a.first_pass_windows
     ck = load_checkpoint(ck_path) if os.path.exists(ck_path) else None
@@ -326,10 +338,11 @@ def main():
     pos_space = arch.get("pos_space", "meters")
     weights = dict(arch.get("loss_weights", LOSS_WEIGHTS))
     beta = arch.get("loss_beta", BETA)
+    squared = tuple(arch.get("squared", ()))
     pos_scale = None
     if pos_space == "bench":
         pos_scale = torch.tensor(z["bench_std"], device=dev)
-        weights["pos"] = POS_WEIGHT_Z
+        weights["pos"] *= POS_WEIGHT_Z
     opt = torch.optim.Adam(model.parameters(), lr=a.lr, betas=(0.9, 0.999))
     rng = np.random.default_rng(a.seed)
     torch.manual_seed(a.seed)
@@ -383,9 +396,9 @@ def main():
             g["lr"] = lr_at(windows, sched["horizon"], sched["peak"], sched["warmup"])
         outs, pw = train_outputs(model, win.x, arch.get("passes_trained", "all"), rng,
                                  first_pass_only=windows < arch.get("first_pass_windows", 0))
-        loss, terms = window_losses(win, outs, mean, std, weights, pos_scale, pw, beta)
+        loss, terms = window_losses(win, outs, mean, std, weights, pos_scale, pw, beta, squared)
         with torch.no_grad():  # the placeholder's position term on the same batch: progress independent of n
-            terms["pos_vs_slerp"] = terms["pos"] / max(window_losses(win, [win.x[..., :-1]], mean, std, weights, pos_scale, beta=beta)[1]["pos"], 1e-9)
+            terms["pos_vs_slerp"] = terms["pos"] / max(window_losses(win, [win.x[..., :-1]], mean, std, weights, pos_scale, beta=beta, squared=squared)[1]["pos"], 1e-9)
         opt.zero_grad(set_to_none=True)
         loss.backward()
         torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
