@@ -15,7 +15,8 @@
 # window) trains for CALIBRATE seconds, and every model then gets the windows the full model reaches
 # in MINUTES at that rate (90% of it), so all three end their cosine schedules within the time.
 # Environment: MINUTES (8), CALIBRATE (25 s), BATCH (64), LR (1e-3), DEVICE (cuda), OUT ($OUT or
-# build/train/device), PYTHON (python3), WINDOWS (skip the calibration and use this count).
+# build/train/device), PYTHON (python3), WINDOWS (skip the calibration and use this count), TRAIN_ARGS
+# (more train.py options for all three models, e.g. "--squared rot --loss-weight rot=10").
 # On a CPU, as a smoke test: DEVICE=cpu MINUTES=0.3 CALIBRATE=8 BATCH=8 bash scripts/train-device.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,6 +32,8 @@ data=build/train/bandai_train.npz
 mkdir -p "$out" "$work/ckpt" "$work/calibrate"
 "$py" -c "import torch; print('torch', torch.__version__, 'cuda', torch.cuda.is_available(), torch.cuda.get_device_name(0) if torch.cuda.is_available() else '')"
 common=(--device "$device" --batch "$batch" --lr "$lr" --data "$data")
+read -r -a train_args <<<"${TRAIN_ARGS:-}"
+common+=("${train_args[@]}")
 
 windows=${WINDOWS:-}
 if [ -z "$windows" ]; then
