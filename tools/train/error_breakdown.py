@@ -64,11 +64,7 @@ def main():
     z = np.load(a.test, allow_pickle=False)
     std = torch.tensor(z["bench_std"])
     takes = W.Takes(z, parts={a.part})
-    t_full = W.CONTEXT + W.MAX_TRANSITION + 1
-    starts = np.concatenate([np.arange(s, s + l - t_full + 1, E.OFFSET)
-                             for s, l in zip(takes.take_start, takes.take_len) if l >= t_full])
-    if a.max_windows and len(starts) > a.max_windows:
-        starts = starts[np.linspace(0, len(starts) - 1, a.max_windows).astype(int)]
+    starts = E.benchmark_starts(takes, a.max_windows)
     hands = [B.JOINTS.index("Hand_L"), B.JOINTS.index("Hand_R")]
     for n in a.lengths:
         t = W.CONTEXT + n + 1

@@ -202,11 +202,17 @@ def methods_for(win, models):
     return out
 
 
-def benchmark(takes, models, bench_mean, bench_std, max_windows, batch=128):
+def benchmark_starts(takes, max_windows=0):
+    """The benchmark windows' first frames (module docstring); max_windows > 0 keeps that many evenly spaced."""
     t_full = W.CONTEXT + W.MAX_TRANSITION + 1
     starts = np.concatenate([np.arange(s, s + l - t_full + 1, OFFSET) for s, l in zip(takes.take_start, takes.take_len) if l >= t_full])
     if max_windows and len(starts) > max_windows:
         starts = starts[np.linspace(0, len(starts) - 1, max_windows).astype(int)]
+    return starts
+
+
+def benchmark(takes, models, bench_mean, bench_std, max_windows, batch=128):
+    starts = benchmark_starts(takes, max_windows)
     res = {}
     mean0 = torch.zeros(W.STATE)
     std0 = torch.ones(W.STATE)
