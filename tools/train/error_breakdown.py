@@ -67,11 +67,8 @@ def main():
     starts = E.benchmark_starts(takes, a.max_windows)
     hands = [B.JOINTS.index("Hand_L"), B.JOINTS.index("Hand_R")]
     for n in a.lengths:
-        t = W.CONTEXT + n + 1
         sums = {}
-        for i in range(0, len(starts), 128):
-            q, h, c = takes.gather(starts[i:i + 128], t)
-            win = W.Window(q, h, c, n, torch.zeros(W.STATE), torch.ones(W.STATE), takes.offsets, takes.skeleton["parents"])
+        for win in E.window_batches(takes, starts, n):
             for name, (mq, mh) in E.methods_for(win, models).items():
                 accumulate(win, mq, mh, std, sums.setdefault(name, Sums()))
         s = sums["slerp"]

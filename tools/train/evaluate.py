@@ -211,18 +211,23 @@ def benchmark_starts(takes, max_windows=0):
     return starts
 
 
+def window_batches(takes, starts, n, batch=128):
+    """The windows starting at `starts` with n frames to generate, `batch` at a time, unnormalised
+    (features mean 0, std 1: the models normalise their own input in methods_for)."""
+    t = W.CONTEXT + n + 1
+    mean0, std0 = torch.zeros(W.STATE), torch.ones(W.STATE)
+    for i in range(0, len(starts), batch):
+        q, h, c = takes.gather(starts[i:i + batch], t)
+        yield W.Window(q, h, c, n, mean0, std0, takes.offsets, takes.skeleton["parents"])
+
+
 def benchmark(takes, models, bench_mean, bench_std, max_windows, batch=128):
     starts = benchmark_starts(takes, max_windows)
     res = {}
-    mean0 = torch.zeros(W.STATE)
-    std0 = torch.ones(W.STATE)
     for n in LENGTHS:
-        t = W.CONTEXT + n + 1
         accs = {}
         gt_acc = Accumulator()
-        for i in range(0, len(starts), batch):
-            q, h, c = takes.gather(starts[i:i + batch], t)
-            win = W.Window(q, h, c, n, mean0, std0, takes.offsets, takes.skeleton["parents"])
+        for win in window_batches(takes, starts, n, batch):
             skating_counts(win.gp, W.CONTEXT, W.CONTEXT + n, gt_acc)
             for name, (mq, mh) in methods_for(win, models).items():
                 measure(win, mq, mh, bench_mean, bench_std, accs.setdefault(name, Accumulator()))
@@ -237,9 +242,7 @@ def middle_gap(takes, models):
         t = W.CONTEXT + n + 1
         starts = np.array([s + (l - t) // 2 for s, l in zip(takes.take_start, takes.take_len) if l >= t], np.int64)
         errs = {}
-        for i in range(0, len(starts), 128):
-            q, h, c = takes.gather(starts[i:i + 128], t)
-            win = W.Window(q, h, c, n, torch.zeros(W.STATE), torch.ones(W.STATE), takes.offsets, takes.skeleton["parents"])
+        for win in window_batches(takes, starts, n):
             sl = slice(W.CONTEXT, W.CONTEXT + n)
             for name, (mq, mh) in methods_for(win, models).items():
                 _, gp = B.tfk_quat(mq, mh, win.parents, win.offsets)
