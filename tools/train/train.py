@@ -225,7 +225,11 @@ def export(model, ckpt, path_base, onnx=False):
     training = {"model": ckpt["arch"]["model"], "passes_trained": ckpt["arch"].get("passes_trained", "all"),
                 "windows_seen": ckpt["windows"], "steps": ckpt["steps"],
                 "batch": ckpt["arch"]["batch"], "data": "Bandai train split (data README), packed by tools/train/pack.py",
-                "parameters": sum(p.numel() for p in model.parameters())}
+                "parameters": sum(p.numel() for p in model.parameters()),
+                # how it was trained, so two files with the same windows can be told apart
+                "loss": {"weights": ckpt["arch"].get("loss_weights", LOSS_WEIGHTS), "squared": list(ckpt["arch"].get("squared", ())),
+                         "beta": ckpt["arch"].get("loss_beta", BETA), "pos_space": ckpt["arch"].get("pos_space", "meters")},
+                "schedule_windows": ckpt["schedule"]["horizon"]}
     tmp = path_base + ".safetensors.partial-train"
     M.save_with_metadata(model, tmp, {"state_layout": layout, "training": training, "license": LICENSE})
     os.replace(tmp, path_base + ".safetensors")
