@@ -220,6 +220,12 @@ def atomic_save(obj, path):
     os.replace(tmp, path)
 
 
+def loss_config(arch):
+    """The loss a checkpoint was trained with, its defaults filled in for checkpoints older than the options."""
+    return {"weights": dict(arch.get("loss_weights", LOSS_WEIGHTS)), "squared": list(arch.get("squared", ())),
+            "beta": arch.get("loss_beta", BETA), "pos_space": arch.get("pos_space", "meters")}
+
+
 def export(model, ckpt, path_base, onnx=False):
     layout = W.state_layout(ckpt["mean"], ckpt["std"], ckpt["skeleton"], max_transition_of(ckpt["arch"]))
     training = {"model": ckpt["arch"]["model"], "passes_trained": ckpt["arch"].get("passes_trained", "all"),
@@ -227,8 +233,7 @@ def export(model, ckpt, path_base, onnx=False):
                 "batch": ckpt["arch"]["batch"], "data": "Bandai train split (data README), packed by tools/train/pack.py",
                 "parameters": sum(p.numel() for p in model.parameters()),
                 # how it was trained, so two files with the same windows can be told apart
-                "loss": {"weights": ckpt["arch"].get("loss_weights", LOSS_WEIGHTS), "squared": list(ckpt["arch"].get("squared", ())),
-                         "beta": ckpt["arch"].get("loss_beta", BETA), "pos_space": ckpt["arch"].get("pos_space", "meters")},
+                "loss": loss_config(ckpt["arch"]),
                 "schedule_windows": ckpt["schedule"]["horizon"]}
     tmp = path_base + ".safetensors.partial-train"
     M.save_with_metadata(model, tmp, {"state_layout": layout, "training": training, "license": LICENSE})
@@ -339,10 +344,8 @@ def main():
     mean = torch.tensor(mean_np, device=dev)
     std = torch.tensor(std_np, device=dev)
     parents = takes.skeleton["parents"]
-    pos_space = arch.get("pos_space", "meters")
-    weights = dict(arch.get("loss_weights", LOSS_WEIGHTS))
-    beta = arch.get("loss_beta", BETA)
-    squared = tuple(arch.get("squared", ()))
+    loss = loss_config(arch)
+    pos_space, weights, beta, squared = loss["pos_space"], loss["weights"], loss["beta"], tuple(loss["squared"])
     pos_scale = None
     if pos_space == "bench":
         pos_scale = torch.tensor(z["bench_std"], device=dev)
