@@ -235,6 +235,8 @@ def export(model, ckpt, path_base, onnx=False):
                 # how it was trained, so two files with the same windows can be told apart
                 "loss": loss_config(ckpt["arch"]),
                 "schedule_windows": ckpt["schedule"]["horizon"]}
+    if ckpt["arch"].get("mirror"):
+        training["mirror"] = ckpt["arch"]["mirror"]
     tmp = path_base + ".safetensors.partial-train"
     M.save_with_metadata(model, tmp, {"state_layout": layout, "training": training, "license": LICENSE})
     os.replace(tmp, path_base + ".safetensors")
@@ -292,6 +294,10 @@ def main():
                     help=f"the longest transition trained (frames, {W.MIN_TRANSITION + 10}..{W.MAX_TRANSITION}; default "
                          f"{W.MAX_TRANSITION}): shorter only to reproduce the issue's reference encoder (45, T = 56); "
                          "the network keeps the 81-token tables, and the weights' metadata records the range")
+    ap.add_argument("--mirror", type=float, default=None, metavar="P",
+                    help="left/right mirroring: each training window is mirrored with probability P (windows.Mirror; "
+                         "default: as the checkpoint, 0 for a new run); recorded in the checkpoint, and a resumed run may "
+                         "change it (its log notes where)")
     ap.add_argument("--onnx", action="store_true", help="also write DIR/NAME.onnx at the end")
     ap.add_argument("--export-only", action="store_true", help="load the checkpoint, write the weights (+ ONNX), stop")
     a = ap.parse_args()
@@ -326,7 +332,13 @@ def main():
     if ck:
         if ck["arch"] != arch:
             print(f"train: resuming {ck_path} with its architecture {ck['arch']} (command line: {arch})", file=sys.stderr)
-        arch = ck["arch"]
+        arch = dict(ck["arch"])
+    if a.mirror is not None and not 0 <= a.mirror <= 1:
+        ap.error("--mirror P: P must be in [0, 1]")
+    if a.mirror is not None and a.mirror != arch.get("mirror", 0.0):  # a data option: it may change on resume
+        arch.pop("mirror", None)
+        if a.mirror > 0:
+            arch["mirror"] = a.mirror
     model = build_model(arch).to(dev)
     if a.export_only:
         if not ck:
@@ -363,7 +375,16 @@ def main():
         if dev.type == "cuda" and ck.get("rng_cuda") is not None:
             torch.cuda.set_rng_state(ck["rng_cuda"])
         windows, steps, log = ck["windows"], ck["steps"], ck["log"]
+        if arch.get("mirror", 0.0) != ck["arch"].get("mirror", 0.0):
+            log.append({"windows": windows, "mirror": arch.get("mirror", 0.0)})
         sched = dict(ck["schedule"], horizon=a.schedule_windows or a.windows)
+    mirror, mirror_p = None, arch.get("mirror", 0.0)
+    if mirror_p > 0:
+        sample = torch.arange(0, takes.frames, 20, device=dev)
+        mirror = W.Mirror(takes.skeleton["names"], parents, takes.skeleton["offsets"], takes.quats[sample].cpu(),
+                          takes.hips[sample].cpu(), B.CONTACT_JOINTS)
+        # its own generator, so that the windows drawn are those of a run without mirroring (paired comparisons)
+        mirror_rng = np.random.default_rng([a.seed, windows])
     max_transition = max_transition_of(arch)
     validation = Validation(val_takes, mean, std, torch.tensor(z["bench_std"], device=dev), max_transition)
     nparams = sum(p.numel() for p in model.parameters())
@@ -398,6 +419,12 @@ def main():
         t = W.CONTEXT + n + 1
         starts = takes.sample_starts(t, a.batch, rng)
         q, h, c = takes.gather(starts, t)
+        if mirror is not None:
+            flip = torch.as_tensor(mirror_rng.random(a.batch) < mirror_p, device=dev)
+            if bool(flip.any()):
+                mq, mh, mc = mirror(q[flip], h[flip], c[flip])
+                q, h, c = q.clone(), h.clone(), c.clone()
+                q[flip], h[flip], c[flip] = mq, mh, mc
         win = W.Window(q, h, c, n, mean, std, takes.offsets, parents)
         for g in opt.param_groups:
             g["lr"] = lr_at(windows, sched["horizon"], sched["peak"], sched["warmup"])

@@ -102,6 +102,91 @@ class Takes:
 
 
 # ----------------------------------------------------------------------------------------------
+# left/right mirroring (augmentation)
+
+_REFLECTIONS = ((-1.0, 1.0, 1.0), (1.0, -1.0, 1.0), (1.0, 1.0, -1.0), (-1.0, -1.0, -1.0))  # sign-diagonal, det -1
+
+
+def mirror_partner(name):
+    """Foot_L <-> Foot_R; a joint without a side is its own partner."""
+    for a, b in (("_L", "_R"), ("_R", "_L")):
+        if name.endswith(a):
+            return name[:-len(a)] + b
+    return name
+
+
+class Mirror:
+    """Left/right mirroring of world windows: the world reflected in its x = 0 plane (x is lateral once
+    canonical() has turned a window to face +z, and canonical() commutes with the reflection), each joint's
+    motion given to its partner (_L <-> _R), the contacts swapped the same way.
+
+    A reflected rotation is no rotation, so each joint also gets a reflection on its local side: the mirrored
+    global rotation of joint j's partner is M G_j N_j, with M the world reflection and N_j a sign-diagonal
+    reflection. Then the mirrored local rotation is N_parent L_j N_j (N_parent = M for the root). N_j must map
+    each child's partner offset onto the child's offset, so that FK of the mirrored pose is the mirror of the
+    pose's FK; where the offsets leave N_j open (a leaf, or a bone along one axis: its twist) the data decides:
+    the N that makes the mirrored local rotations of j closest, on average, to those of its partner. The
+    construction checks both properties on the sample and raises if either fails."""
+
+    def __init__(self, names, parents, offsets, sample_quats, sample_hips, contact_joints):
+        offsets = np.asarray(offsets, np.float64)
+        self.partner = [names.index(mirror_partner(n)) for n in names]
+        if any(self.partner[self.partner[j]] != j for j in range(len(names))):
+            raise ValueError("mirror: the _L/_R partners are not one to one")
+        for j, p in enumerate(parents):
+            pp = parents[self.partner[j]]
+            if (p < 0) != (pp < 0) or (p >= 0 and self.partner[p] != pp):
+                raise ValueError(f"mirror: {names[j]} and its partner {names[self.partner[j]]} have parents that are not partners")
+        m = sample_quats.double()
+        local = B.tquat_to_matrix(m)  # [F, J, 3, 3]
+        world = torch.tensor(_REFLECTIONS[0], dtype=torch.float64)
+        signs = [None] * len(names)
+        for j, p in enumerate(parents):
+            children = [c for c, pc in enumerate(parents) if pc == j]
+            fits = []
+            for cand in _REFLECTIONS:
+                n = np.asarray(cand)
+                err = max([np.abs(n * offsets[self.partner[c]] - offsets[c]).max() for c in children] or [0.0])
+                fits.append(err)
+            ok = [cand for cand, e in zip(_REFLECTIONS, fits) if e <= min(fits) + 1e-3]
+            if min(fits) > 5e-3:
+                raise ValueError(f"mirror: no reflection maps the child offsets of {names[j]} onto its partner's ({min(fits):.4f} m off)")
+            left = world if p < 0 else signs[p]
+            target = local[:, self.partner[j]].mean(0)
+            best = min(ok, key=lambda cand: float(torch.linalg.norm(
+                (left[:, None] * local[:, j] * torch.tensor(cand, dtype=torch.float64)[None, :]).mean(0) - target)))
+            signs[j] = torch.tensor(best, dtype=torch.float64)
+        # (D1 R D2)_ab = d1_a R_ab d2_b: one sign pattern per joint, indexed by the partner that receives it
+        pattern = torch.stack([(world if p < 0 else signs[p])[:, None] * signs[j][None, :] for j, p in enumerate(parents)])
+        self.pattern = pattern.float()
+        self.order = torch.tensor([self.partner.index(j) for j in range(len(names))])  # new joint j <- old joint order[j]
+        self.contact_order = [contact_joints.index(mirror_partner(n)) for n in contact_joints]
+        self.names, self.parents, self.offsets = list(names), list(parents), torch.tensor(offsets, dtype=torch.float32)
+        self._check(sample_quats[:512].float(), sample_hips[:512].float())
+
+    def __call__(self, quats, hips, contacts):
+        """World quats [..., J, 4], hips [..., 3], contacts [..., C] -> their mirror."""
+        pat = self.pattern.to(quats.device)
+        mats = B.tquat_to_matrix(quats) * pat
+        q = B.tmatrix_to_quat(mats)[..., self.order.to(quats.device), :]
+        h = hips * hips.new_tensor([-1.0, 1.0, 1.0])
+        return q, h, contacts[..., self.contact_order]
+
+    def _check(self, quats, hips):
+        c = torch.zeros(quats.shape[0], len(self.contact_order))
+        q2, h2, _ = self(quats, hips, c)
+        _, pos = B.tfk_quat(quats[None], hips[None], self.parents, self.offsets)
+        _, pos2 = B.tfk_quat(q2[None], h2[None], self.parents, self.offsets)
+        expect = pos[0][:, self.order] * torch.tensor([-1.0, 1.0, 1.0])
+        err = float((pos2[0] - expect).abs().max())
+        q3, h3, _ = self(q2, h2, c)
+        back = float(torch.minimum((q3 - quats).abs().amax(-1), (q3 + quats).abs().amax(-1)).max())
+        self.check = {"fk_error_m": err, "involution_error": back}
+        if err > 2e-3 or back > 1e-3:  # float32 round trips through matrices
+            raise ValueError(f"mirror: self-check failed (FK {err:.2e} m, mirror twice {back:.2e})")
+
+
+# ----------------------------------------------------------------------------------------------
 # windows
 
 def canonical(quats, hips, frame=CONTEXT - 1):
