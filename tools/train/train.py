@@ -298,6 +298,9 @@ def main():
                     help="left/right mirroring: each training window is mirrored with probability P (windows.Mirror; "
                          "default: as the checkpoint, 0 for a new run); recorded in the checkpoint, and a resumed run may "
                          "change it (its log notes where)")
+    ap.add_argument("--change-loss", action="store_true",
+                    help="when resuming, take the loss options (--loss-weight, --squared, --loss-beta, --pos-space) from this "
+                         "command line instead of the checkpoint: a recipe change mid-schedule, noted in the log")
     ap.add_argument("--onnx", action="store_true", help="also write DIR/NAME.onnx at the end")
     ap.add_argument("--export-only", action="store_true", help="load the checkpoint, write the weights (+ ONNX), stop")
     a = ap.parse_args()
@@ -332,7 +335,13 @@ def main():
     if ck:
         if ck["arch"] != arch:
             print(f"train: resuming {ck_path} with its architecture {ck['arch']} (command line: {arch})", file=sys.stderr)
+        requested = arch
         arch = dict(ck["arch"])
+        if a.change_loss:
+            for key in ("loss_weights", "squared", "loss_beta", "pos_space"):
+                arch.pop(key, None)
+                if key in requested:
+                    arch[key] = requested[key]
     if a.mirror is not None and not 0 <= a.mirror <= 1:
         ap.error("--mirror P: P must be in [0, 1]")
     if a.mirror is not None and a.mirror != arch.get("mirror", 0.0):  # a data option: it may change on resume
@@ -375,6 +384,8 @@ def main():
         if dev.type == "cuda" and ck.get("rng_cuda") is not None:
             torch.cuda.set_rng_state(ck["rng_cuda"])
         windows, steps, log = ck["windows"], ck["steps"], ck["log"]
+        if loss_config(arch) != loss_config(ck["arch"]):
+            log.append({"windows": windows, "loss": loss_config(arch)})
         if arch.get("mirror", 0.0) != ck["arch"].get("mirror", 0.0):
             log.append({"windows": windows, "mirror": arch.get("mirror", 0.0)})
         sched = dict(ck["schedule"], horizon=a.schedule_windows or a.windows)
