@@ -298,6 +298,11 @@ def main():
                     help="left/right mirroring: each training window is mirrored with probability P (windows.Mirror; "
                          "default: as the checkpoint, 0 for a new run); recorded in the checkpoint, and a resumed run may "
                          "change it (its log notes where)")
+    ap.add_argument("--ema-windows", type=float, default=None, metavar="H",
+                    help="also keep an exponential moving average of the weights with a horizon of H windows (per step "
+                         "decay exp(-batch / H)), validated at each save and written as NAME_ema.safetensors (default: as the "
+                         "checkpoint, off for a new run; 0 turns it off); a resumed run may switch it on, the average starting "
+                         "from the weights it resumes with")
     ap.add_argument("--change-loss", action="store_true",
                     help="when resuming, take the loss options (--loss-weight, --squared, --loss-beta, --pos-space) from this "
                          "command line instead of the checkpoint: a recipe change mid-schedule, noted in the log")
@@ -342,6 +347,12 @@ def main():
                 arch.pop(key, None)
                 if key in requested:
                     arch[key] = requested[key]
+    if a.ema_windows is not None and a.ema_windows < 0:
+        ap.error("--ema-windows H: H must be >= 0")
+    if a.ema_windows is not None and a.ema_windows != arch.get("ema_windows", 0.0):
+        arch.pop("ema_windows", None)
+        if a.ema_windows > 0:
+            arch["ema_windows"] = a.ema_windows
     if a.mirror is not None and not 0 <= a.mirror <= 1:
         ap.error("--mirror P: P must be in [0, 1]")
     if a.mirror is not None and a.mirror != arch.get("mirror", 0.0):  # a data option: it may change on resume
@@ -355,7 +366,11 @@ def main():
             return 2
         m = build_model(arch)
         m.load_state_dict(ck["model"])
-        print(json.dumps({"written": export(m.eval(), ck, base, onnx=True), "windows_seen": ck["windows"]}))
+        written = export(m.eval(), ck, base, onnx=True)
+        if ck.get("ema") is not None:
+            m.load_state_dict(ck["ema"])
+            written += export(m.eval(), ck, base + "_ema", onnx=True)
+        print(json.dumps({"written": written, "windows_seen": ck["windows"]}))
         return 0
 
     z = np.load(a.data, allow_pickle=False)
@@ -388,6 +403,17 @@ def main():
             log.append({"windows": windows, "loss": loss_config(arch)})
         if arch.get("mirror", 0.0) != ck["arch"].get("mirror", 0.0):
             log.append({"windows": windows, "mirror": arch.get("mirror", 0.0)})
+        if arch.get("ema_windows", 0.0) != ck["arch"].get("ema_windows", 0.0):
+            log.append({"windows": windows, "ema_windows": arch.get("ema_windows", 0.0)})
+    ema, ema_decay = None, 0.0
+    if arch.get("ema_windows", 0.0) > 0:
+        ema_decay = math.exp(-a.batch / arch["ema_windows"])
+        ema = build_model(arch).to(dev)
+        if ck and ck.get("ema") is not None and ck["arch"].get("ema_windows", 0.0) > 0:
+            ema.load_state_dict(ck["ema"])
+        else:  # switched on here: the average starts from the weights trained so far
+            ema.load_state_dict(model.state_dict())
+        ema.eval()
         sched = dict(ck["schedule"], horizon=a.schedule_windows or a.windows)
     mirror, mirror_p = None, arch.get("mirror", 0.0)
     if mirror_p > 0:
@@ -407,15 +433,25 @@ def main():
         ck_new = dict(arch=arch, model=model.state_dict(), optimizer=opt.state_dict(), schedule=sched,
                       rng_numpy=rng.bit_generator.state, rng_torch=torch.get_rng_state(),
                       rng_cuda=torch.cuda.get_rng_state() if dev.type == "cuda" else None,
-                      windows=windows, steps=steps, log=log, mean=mean_np, std=std_np, skeleton=takes.skeleton)
+                      windows=windows, steps=steps, log=log, mean=mean_np, std=std_np, skeleton=takes.skeleton,
+                      ema=None if ema is None else {k: v.detach().cpu() for k, v in ema.state_dict().items()})
         atomic_save(ck_new, ck_path)
         export(cpu_copy(), ck_new, base)
+        if ema is not None:
+            export(cpu_copy(ema), ck_new, base + "_ema")
         return ck_new
 
-    def cpu_copy():
+    def cpu_copy(net=None):
         m = build_model(arch)
-        m.load_state_dict({k: v.detach().cpu() for k, v in model.state_dict().items()})
+        m.load_state_dict({k: v.detach().cpu() for k, v in (net or model).state_dict().items()})
         return m.eval()
+
+    def validate():
+        log.append({"windows": windows, "validation": validation(model)})
+        print(json.dumps(log[-1]), flush=True)
+        if ema is not None:
+            log.append({"windows": windows, "validation_ema": validation(ema)})
+            print(json.dumps(log[-1]), flush=True)
 
     t_start = time.time()
     t_log, t_save = t_start, t_start
@@ -448,6 +484,10 @@ def main():
         loss.backward()
         torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
         opt.step()
+        if ema is not None:
+            with torch.no_grad():
+                for e, p in zip(ema.parameters(), model.parameters()):
+                    e.mul_(ema_decay).add_(p, alpha=1.0 - ema_decay)
         windows += a.batch
         steps += 1
         terms["loss"] = float(loss)
@@ -463,15 +503,15 @@ def main():
             print(json.dumps(entry), flush=True)
             acc, acc_n, t_log, w_log = {}, 0, now, windows
         if now - t_save >= a.save_minutes * 60:
-            log.append({"windows": windows, "validation": validation(model)})
-            print(json.dumps(log[-1]), flush=True)
+            validate()
             checkpoint()
             t_save = time.time()
-    log.append({"windows": windows, "validation": validation(model)})
-    print(json.dumps(log[-1]), flush=True)
+    validate()
     ck_new = checkpoint()
     if a.onnx:
         export(cpu_copy(), ck_new, base, onnx=True)
+        if ema is not None:
+            export(cpu_copy(ema), ck_new, base + "_ema", onnx=True)
     print(json.dumps({"stopped": stop_reason, "windows_seen": windows, "steps": steps, "checkpoint": ck_path,
                       "weights": base + ".safetensors", "seconds": round(time.time() - t_start, 1)}), flush=True)
     return 0
