@@ -226,7 +226,7 @@ def loss_config(arch):
             "beta": arch.get("loss_beta", BETA), "pos_space": arch.get("pos_space", "meters")}
 
 
-def export(model, ckpt, path_base, onnx=False):
+def export(model, ckpt, path_base, onnx=False, averaged=False):
     layout = W.state_layout(ckpt["mean"], ckpt["std"], ckpt["skeleton"], max_transition_of(ckpt["arch"]))
     training = {"model": ckpt["arch"]["model"], "passes_trained": ckpt["arch"].get("passes_trained", "all"),
                 "windows_seen": ckpt["windows"], "steps": ckpt["steps"],
@@ -235,6 +235,8 @@ def export(model, ckpt, path_base, onnx=False):
                 # how it was trained, so two files with the same windows can be told apart
                 "loss": loss_config(ckpt["arch"]),
                 "schedule_windows": ckpt["schedule"]["horizon"]}
+    if averaged:  # NAME_ema: the weight average, not the weights of the last step
+        training["weights"] = f"exponential moving average over a horizon of {ckpt['arch']['ema_windows']:g} windows"
     if ckpt["arch"].get("mirror"):
         training["mirror"] = ckpt["arch"]["mirror"]
     tmp = path_base + ".safetensors.partial-train"
@@ -369,7 +371,7 @@ def main():
         written = export(m.eval(), ck, base, onnx=True)
         if ck.get("ema") is not None:
             m.load_state_dict(ck["ema"])
-            written += export(m.eval(), ck, base + "_ema", onnx=True)
+            written += export(m.eval(), ck, base + "_ema", onnx=True, averaged=True)
         print(json.dumps({"written": written, "windows_seen": ck["windows"]}))
         return 0
 
@@ -438,7 +440,7 @@ def main():
         atomic_save(ck_new, ck_path)
         export(cpu_copy(), ck_new, base)
         if ema is not None:
-            export(cpu_copy(ema), ck_new, base + "_ema")
+            export(cpu_copy(ema), ck_new, base + "_ema", averaged=True)
         return ck_new
 
     def cpu_copy(net=None):
@@ -511,7 +513,7 @@ def main():
     if a.onnx:
         export(cpu_copy(), ck_new, base, onnx=True)
         if ema is not None:
-            export(cpu_copy(ema), ck_new, base + "_ema", onnx=True)
+            export(cpu_copy(ema), ck_new, base + "_ema", onnx=True, averaged=True)
     print(json.dumps({"stopped": stop_reason, "windows_seen": windows, "steps": steps, "checkpoint": ck_path,
                       "weights": base + ".safetensors", "seconds": round(time.time() - t_start, 1)}), flush=True)
     return 0
