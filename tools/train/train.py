@@ -351,16 +351,13 @@ def main():
                     arch[key] = requested[key]
     if a.ema_windows is not None and a.ema_windows < 0:
         ap.error("--ema-windows H: H must be >= 0")
-    if a.ema_windows is not None and a.ema_windows != arch.get("ema_windows", 0.0):
-        arch.pop("ema_windows", None)
-        if a.ema_windows > 0:
-            arch["ema_windows"] = a.ema_windows
     if a.mirror is not None and not 0 <= a.mirror <= 1:
         ap.error("--mirror P: P must be in [0, 1]")
-    if a.mirror is not None and a.mirror != arch.get("mirror", 0.0):  # a data option: it may change on resume
-        arch.pop("mirror", None)
-        if a.mirror > 0:
-            arch["mirror"] = a.mirror
+    for key, value in (("ema_windows", a.ema_windows), ("mirror", a.mirror)):  # may change on resume; 0 = off, absent
+        if value is not None:
+            arch.pop(key, None)
+            if value > 0:
+                arch[key] = value
     model = build_model(arch).to(dev)
     if a.export_only:
         if not ck:
@@ -403,10 +400,10 @@ def main():
         windows, steps, log = ck["windows"], ck["steps"], ck["log"]
         if loss_config(arch) != loss_config(ck["arch"]):
             log.append({"windows": windows, "loss": loss_config(arch)})
-        if arch.get("mirror", 0.0) != ck["arch"].get("mirror", 0.0):
-            log.append({"windows": windows, "mirror": arch.get("mirror", 0.0)})
-        if arch.get("ema_windows", 0.0) != ck["arch"].get("ema_windows", 0.0):
-            log.append({"windows": windows, "ema_windows": arch.get("ema_windows", 0.0)})
+        for key in ("mirror", "ema_windows"):
+            if arch.get(key, 0.0) != ck["arch"].get(key, 0.0):
+                log.append({"windows": windows, key: arch.get(key, 0.0)})
+        sched = dict(ck["schedule"], horizon=a.schedule_windows or a.windows)
     ema, ema_decay = None, 0.0
     if arch.get("ema_windows", 0.0) > 0:
         ema_decay = math.exp(-a.batch / arch["ema_windows"])
@@ -416,7 +413,6 @@ def main():
         else:  # switched on here: the average starts from the weights trained so far
             ema.load_state_dict(model.state_dict())
         ema.eval()
-        sched = dict(ck["schedule"], horizon=a.schedule_windows or a.windows)
     mirror, mirror_p = None, arch.get("mirror", 0.0)
     if mirror_p > 0:
         sample = torch.arange(0, takes.frames, 20, device=dev)
@@ -445,7 +441,7 @@ def main():
 
     def cpu_copy(net=None):
         m = build_model(arch)
-        m.load_state_dict({k: v.detach().cpu() for k, v in (net or model).state_dict().items()})
+        m.load_state_dict({k: v.detach().cpu() for k, v in (model if net is None else net).state_dict().items()})
         return m.eval()
 
     def validate():

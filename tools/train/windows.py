@@ -137,8 +137,7 @@ class Mirror:
             pp = parents[self.partner[j]]
             if (p < 0) != (pp < 0) or (p >= 0 and self.partner[p] != pp):
                 raise ValueError(f"mirror: {names[j]} and its partner {names[self.partner[j]]} have parents that are not partners")
-        m = sample_quats.double()
-        local = B.tquat_to_matrix(m)  # [F, J, 3, 3]
+        local = B.tquat_to_matrix(sample_quats.double())  # [F, J, 3, 3]
         world = torch.tensor(_REFLECTIONS[0], dtype=torch.float64)
         signs = [None] * len(names)
         for j, p in enumerate(parents):
@@ -159,9 +158,9 @@ class Mirror:
         # (D1 R D2)_ab = d1_a R_ab d2_b: one sign pattern per joint, indexed by the partner that receives it
         pattern = torch.stack([(world if p < 0 else signs[p])[:, None] * signs[j][None, :] for j, p in enumerate(parents)])
         self.pattern = pattern.float()
-        self.order = torch.tensor([self.partner.index(j) for j in range(len(names))])  # new joint j <- old joint order[j]
+        self.order = torch.tensor(self.partner)  # new joint j <- old joint partner[j] (partners are an involution)
         self.contact_order = [contact_joints.index(mirror_partner(n)) for n in contact_joints]
-        self.names, self.parents, self.offsets = list(names), list(parents), torch.tensor(offsets, dtype=torch.float32)
+        self.parents, self.offsets = list(parents), torch.tensor(offsets, dtype=torch.float32)
         self._check(sample_quats[:512].float(), sample_hips[:512].float())
 
     def __call__(self, quats, hips, contacts):
