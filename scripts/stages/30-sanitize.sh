@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The suite again under AddressSanitizer + UndefinedBehaviorSanitizer.
-# -Og -g1 (line tables: reports still name file and line) builds this tree in about half the CPU time
+# -Og -g1 (line tables: reports still name file and line) compiles in less than half the time
 # of -O1 -g, which made this the longest stage of CI; the tests run about 25% longer (README, "Tests").
 set -euo pipefail
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DS2M_SANITIZE=address,undefined \
