@@ -1,0 +1,91 @@
+#!/usr/bin/python3
+"""L2P of transition models per group of takes: which takes the pooled number comes from.
+
+  /usr/bin/python3 tools/train/group_breakdown.py build/train/ckpt_rot/full_rot_ema.safetensors --part repeat
+  /usr/bin/python3 tools/train/group_breakdown.py MODEL --part train --group content --max-windows 4000
+
+The windows are evaluate.py's benchmark windows (every take, starts every 40 frames), the metric its
+L2P (z-scored global positions, the norm per frame averaged over frames and windows). For every group
+and length it prints the group's windows, SLERP's L2P and each model's as a fraction of SLERP's on the
+same windows, and the group's share of the model's summed error over the part (a group whose share is
+much larger than its share of the windows is where the pooled ratio is lost).
+
+Groups (--group): "archive" (dataset-1 or dataset-2, the file name's prefix), "content" (the file
+name's content: dataset-1 ones prefixed ds1:, every dataset-2 take pooled as ds2), or "style".
+--part: repeat or unseen (the test split), val or train (bandai_train.npz: the held-out validation
+takes, or the training takes themselves, to tell a generalisation gap from what a model never fits).
+"""
+import argparse
+import os
+import sys
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before numpy: one core, beside a training job
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+import torch  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import evaluate as E  # noqa: E402
+import windows as W  # noqa: E402
+
+
+def group_of(name, how):
+    stem = os.path.splitext(os.path.basename(name))[0]  # dataset-N_{content}_{style}_{id}
+    prefix, content, style = stem.split("_")[:3]
+    archive = "ds1" if prefix == "dataset-1" else "ds2"
+    if how == "archive":
+        return archive
+    if how == "content":
+        return f"ds1:{content}" if archive == "ds1" else "ds2"
+    return style
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("models", nargs="+", help="checkpoints (.pt) or weights (.safetensors)")
+    ap.add_argument("--part", choices=["repeat", "unseen", "val", "train"], default="repeat")
+    ap.add_argument("--group", choices=["archive", "content", "style"], default="archive")
+    ap.add_argument("--test", default="build/train/bandai_test.npz")
+    ap.add_argument("--train", default="build/train/bandai_train.npz")
+    ap.add_argument("--lengths", type=int, nargs="*", default=[15, 30, 45])
+    ap.add_argument("--max-windows", type=int, default=0, help="keep this many evenly spaced windows (0: all)")
+    a = ap.parse_args()
+    torch.set_num_threads(1)
+    models = [E.load_model(p) for p in a.models]
+    z = np.load(a.train if a.part in ("val", "train") else a.test, allow_pickle=False)
+    bench_mean, bench_std = torch.tensor(z["bench_mean"]), torch.tensor(z["bench_std"])
+    takes = W.Takes(z, parts={a.part})
+    starts = E.benchmark_starts(takes, a.max_windows)
+    take_of = np.searchsorted(np.asarray(takes.take_start), starts, side="right") - 1
+    labels = np.array([group_of(takes.names[t], a.group) for t in take_of])
+    groups = sorted(set(labels), key=lambda g: (-int((labels == g).sum()), g))
+    names = [m[0] for m in models]
+    print(f"{a.part}: {len(takes.names)} takes, {len(starts)} windows; L2P, and each model's of SLERP's "
+          f"(its share of the part's summed error)")
+    for n in E.LENGTHS if not a.lengths else a.lengths:
+        sums = {}  # (group, method) -> Accumulator
+        for g in groups:
+            for win in E.window_batches(takes, starts[labels == g], n):
+                for name, (mq, mh) in E.methods_for(win, models).items():
+                    if name == "inertial":
+                        continue
+                    E.measure(win, mq, mh, bench_mean, bench_std, sums.setdefault((g, name), E.Accumulator()))
+        total = {m: sum(acc.l2p for (g, name), acc in sums.items() if name == m) for m in ["slerp"] + names}
+        print(f"{n} frames")
+        rows = [("all", None)] + [(g, g) for g in groups]
+        for label, g in rows:
+            def pick(m):
+                accs = [acc for (gg, name), acc in sums.items() if name == m and (g is None or gg == g)]
+                return sum(x.l2p for x in accs), sum(x.count for x in accs)
+            s, count = pick("slerp")
+            cells = []
+            for m in names:
+                v, _ = pick(m)
+                cells.append(f"{m} {v / s:.3f} ({v / total[m]:.0%})")
+            print(f"  {label:18s} {count:5d} windows ({count / len(starts):4.0%})  SLERP {s / count:.3f}  " + "  ".join(cells))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
