@@ -300,6 +300,10 @@ def main():
                     help="left/right mirroring: each training window is mirrored with probability P (windows.Mirror; "
                          "default: as the checkpoint, 0 for a new run); recorded in the checkpoint, and a resumed run may "
                          "change it (its log notes where)")
+    ap.add_argument("--take-weight", action="append", default=[], metavar="PREFIX=W",
+                    help="draw the windows of takes whose file name starts with PREFIX W times as often (e.g. "
+                         "dataset-1=3; repeatable; default: as the checkpoint, uniform for a new run); recorded in the "
+                         "checkpoint, a resumed run may change it (its log notes where); a take matching no prefix has weight 1")
     ap.add_argument("--ema-windows", type=float, default=None, metavar="H",
                     help="also keep an exponential moving average of the weights with a horizon of H windows (per step "
                          "decay exp(-batch / H)), validated at each save and written as NAME_ema.safetensors (default: as the "
@@ -353,6 +357,19 @@ def main():
         ap.error("--ema-windows H: H must be >= 0")
     if a.mirror is not None and not 0 <= a.mirror <= 1:
         ap.error("--mirror P: P must be in [0, 1]")
+    if a.take_weight:
+        tw = {}
+        for item in a.take_weight:
+            prefix, _, w = item.partition("=")
+            try:
+                tw[prefix] = float(w)
+            except ValueError:
+                ap.error(f"--take-weight {item}: expected PREFIX=W with a number W")
+            if not prefix or not tw[prefix] > 0:
+                ap.error(f"--take-weight {item}: expected a non-empty PREFIX and W > 0")
+        arch.pop("take_weights", None)
+        if any(w != 1.0 for w in tw.values()):
+            arch["take_weights"] = tw
     for key, value in (("ema_windows", a.ema_windows), ("mirror", a.mirror)):  # may change on resume; 0 = off, absent
         if value is not None:
             arch.pop(key, None)
@@ -400,6 +417,8 @@ def main():
         windows, steps, log = ck["windows"], ck["steps"], ck["log"]
         if loss_config(arch) != loss_config(ck["arch"]):
             log.append({"windows": windows, "loss": loss_config(arch)})
+        if arch.get("take_weights") != ck["arch"].get("take_weights"):
+            log.append({"windows": windows, "take_weights": arch.get("take_weights", {})})
         for key in ("mirror", "ema_windows"):
             if arch.get(key, 0.0) != ck["arch"].get(key, 0.0):
                 log.append({"windows": windows, key: arch.get(key, 0.0)})
@@ -413,6 +432,10 @@ def main():
         else:  # switched on here: the average starts from the weights trained so far
             ema.load_state_dict(model.state_dict())
         ema.eval()
+    take_weight = None  # per training take, from arch["take_weights"] (the first matching prefix)
+    if arch.get("take_weights"):
+        take_weight = np.array([next((w for p, w in arch["take_weights"].items() if n.startswith(p)), 1.0)
+                                for n in takes.names])
     mirror, mirror_p = None, arch.get("mirror", 0.0)
     if mirror_p > 0:
         sample = torch.arange(0, takes.frames, 20, device=dev)
@@ -462,7 +485,7 @@ def main():
             break
         n = int(rng.integers(W.MIN_TRANSITION, max_transition + 1))
         t = W.CONTEXT + n + 1
-        starts = takes.sample_starts(t, a.batch, rng)
+        starts = takes.sample_starts(t, a.batch, rng, take_weight)
         q, h, c = takes.gather(starts, t)
         if mirror is not None:
             flip = torch.as_tensor(mirror_rng.random(a.batch) < mirror_p, device=dev)

@@ -86,8 +86,21 @@ class Takes:
         return np.concatenate([np.arange(s, s + l - t + 1) for s, l in zip(self.take_start, self.take_len) if l >= t] or
                               [np.zeros(0, np.int64)])
 
-    def sample_starts(self, t, count, rng):
-        """`count` window starts drawn uniformly over every valid (take, start) pair for t frames."""
+    def sample_starts(self, t, count, rng, take_weight=None):
+        """`count` window starts drawn uniformly over every valid (take, start) pair for t frames; with
+        take_weight (one factor per take) a take's starts are drawn take_weight times as often."""
+        if take_weight is not None:
+            key = (t, "weighted")
+            if key not in self._cum:
+                n = np.maximum(self.take_len - t + 1, 0)
+                wn = n * np.asarray(take_weight, np.float64)
+                self._cum[key] = (np.cumsum(wn), wn, n)
+            cum, wn, n = self._cum[key]
+            r = rng.random(count) * cum[-1]
+            take = np.minimum(np.searchsorted(cum, r, side="right"), len(n) - 1)
+            # the position inside the take's weighted span, back to a start index (clamped against rounding)
+            off = np.floor((r - (cum[take] - wn[take])) / np.maximum(wn[take], 1e-12) * n[take]).astype(np.int64)
+            return self.take_start[take] + np.clip(off, 0, np.maximum(n[take] - 1, 0))
         if t not in self._cum:
             n = np.maximum(self.take_len - t + 1, 0)
             self._cum[t] = (np.cumsum(n), n)
