@@ -63,7 +63,7 @@ def main():
     ap.add_argument("--max-windows", type=int, default=0)
     a = ap.parse_args()
     torch.set_num_threads(1)
-    models = [E.load_model(p) for p in a.models]
+    models = E.load_models(a.models)
     z = np.load(a.test, allow_pickle=False)
     std = torch.tensor(z["bench_std"])
     takes = W.Takes(z, parts={a.part})

@@ -93,6 +93,20 @@ def load_model(path):
     return name, m, torch.tensor(np.asarray(mean)), torch.tensor(np.asarray(std)), sum(p.numel() for p in m.parameters()), info
 
 
+def load_models(paths):
+    """load_model for each path; a stem that repeats gets its folder's name in front (base/context_rot,
+    mirror/context_rot), since the results are keyed by name and two models must not share one."""
+    models = []
+    for path in paths:
+        m = load_model(path)
+        if any(m[0] == other[0] for other in models):
+            m = (f"{os.path.basename(os.path.dirname(os.path.abspath(path)))}/{m[0]}",) + m[1:]
+        if any(m[0] == other[0] for other in models):
+            raise SystemExit(f"evaluate: two models named {m[0]} ({path}); copy one under another name")
+        models.append(m)
+    return models
+
+
 def inertial(win):
     """The inertialisation baseline (module docstring) in the canonical frame: (local quats, hips)."""
     n, dt = win.n, 1.0 / B.FPS
@@ -326,7 +340,7 @@ def main():
     a = ap.parse_args()
     torch.set_num_threads(1)
     t0 = time.time()
-    models = [load_model(p) for p in a.models]
+    models = load_models(a.models)
     z = np.load(a.test, allow_pickle=False)
     bench_mean = torch.tensor(z["bench_mean"])
     bench_std = torch.tensor(z["bench_std"])

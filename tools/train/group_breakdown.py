@@ -52,7 +52,7 @@ def main():
     ap.add_argument("--max-windows", type=int, default=0, help="keep this many evenly spaced windows (0: all)")
     a = ap.parse_args()
     torch.set_num_threads(1)
-    models = [E.load_model(p) for p in a.models]
+    models = E.load_models(a.models)
     z = np.load(a.train if a.part in ("val", "train") else a.test, allow_pickle=False)
     bench_mean, bench_std = torch.tensor(z["bench_mean"]), torch.tensor(z["bench_std"])
     takes = W.Takes(z, parts={a.part})
