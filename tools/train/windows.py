@@ -90,10 +90,11 @@ class Takes:
         """`count` window starts drawn uniformly over every valid (take, start) pair for t frames; with
         take_weight (one factor per take) a take's starts are drawn take_weight times as often."""
         if take_weight is not None:
-            key = (t, "weighted")
+            w = np.asarray(take_weight, np.float64)
+            key = (t, w.tobytes())  # cached per length and weights
             if key not in self._cum:
                 n = np.maximum(self.take_len - t + 1, 0)
-                wn = n * np.asarray(take_weight, np.float64)
+                wn = n * w
                 self._cum[key] = (np.cumsum(wn), wn, n)
             cum, wn, n = self._cum[key]
             r = rng.random(count) * cum[-1]
