@@ -235,10 +235,11 @@ def window_batches(takes, starts, n, batch=128):
         yield W.Window(q, h, c, n, mean0, std0, takes.offsets, takes.skeleton["parents"])
 
 
-def benchmark(takes, models, bench_mean, bench_std, max_windows, batch=128):
-    starts = benchmark_starts(takes, max_windows)
+def benchmark(takes, models, bench_mean, bench_std, max_windows, batch=128, starts=None, lengths=LENGTHS):
+    """-> ({length: {method: metrics}}, windows) over benchmark_starts, or over `starts` where given."""
+    starts = benchmark_starts(takes, max_windows) if starts is None else starts
     res = {}
-    for n in LENGTHS:
+    for n in lengths:
         accs = {}
         gt_acc = Accumulator()
         for win in window_batches(takes, starts, n, batch):

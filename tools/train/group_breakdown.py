@@ -63,26 +63,22 @@ def main():
     names = [m[0] for m in models]
     print(f"{a.part}: {len(takes.names)} takes, {len(starts)} windows; L2P, and each model's of SLERP's "
           f"(its share of the part's summed error)")
-    for n in E.LENGTHS if not a.lengths else a.lengths:
-        sums = {}  # (group, method) -> Accumulator
-        for g in groups:
-            for win in E.window_batches(takes, starts[labels == g], n):
-                for name, (mq, mh) in E.methods_for(win, models).items():
-                    if name == "inertial":
-                        continue
-                    E.measure(win, mq, mh, bench_mean, bench_std, sums.setdefault((g, name), E.Accumulator()))
-        total = {m: sum(acc.l2p for (g, name), acc in sums.items() if name == m) for m in ["slerp"] + names}
+    lengths = a.lengths or E.LENGTHS
+    per_group = {g: E.benchmark(takes, models, bench_mean, bench_std, 0, starts=starts[labels == g], lengths=lengths)[0]
+                 for g in groups}
+
+    def summed(n, m, g):  # -> (the summed per-window L2P, windows) of method m over group g (None: all)
+        res = [per_group[g]] if g is not None else per_group.values()
+        return sum(r[str(n)][m]["L2P"] * r[str(n)][m]["windows"] for r in res), sum(r[str(n)][m]["windows"] for r in res)
+
+    for n in lengths:
         print(f"{n} frames")
-        rows = [("all", None)] + [(g, g) for g in groups]
-        for label, g in rows:
-            def pick(m):
-                accs = [acc for (gg, name), acc in sums.items() if name == m and (g is None or gg == g)]
-                return sum(x.l2p for x in accs), sum(x.count for x in accs)
-            s, count = pick("slerp")
+        for label, g in [("all", None)] + [(g, g) for g in groups]:
+            s, count = summed(n, "slerp", g)
             cells = []
             for m in names:
-                v, _ = pick(m)
-                cells.append(f"{m} {v / s:.3f} ({v / total[m]:.0%})")
+                v = summed(n, m, g)[0]
+                cells.append(f"{m} {v / s:.3f} ({v / summed(n, m, None)[0]:.0%})")
             print(f"  {label:18s} {count:5d} windows ({count / len(starts):4.0%})  SLERP {s / count:.3f}  " + "  ".join(cells))
     return 0
 

@@ -99,9 +99,9 @@ class Takes:
             cum, wn, n = self._cum[key]
             r = rng.random(count) * cum[-1]
             take = np.minimum(np.searchsorted(cum, r, side="right"), len(n) - 1)
-            # the position inside the take's weighted span, back to a start index (clamped against rounding)
-            off = np.floor((r - (cum[take] - wn[take])) / np.maximum(wn[take], 1e-12) * n[take]).astype(np.int64)
-            return self.take_start[take] + np.clip(off, 0, np.maximum(n[take] - 1, 0))
+            # each start of a take spans w of the weighted line (w > 0); clamped against rounding
+            off = np.floor((r - (cum[take] - wn[take])) / w[take]).astype(np.int64)
+            return self.take_start[take] + np.clip(off, 0, n[take] - 1)
         if t not in self._cum:
             n = np.maximum(self.take_len - t + 1, 0)
             self._cum[t] = (np.cumsum(n), n)
