@@ -48,16 +48,18 @@ class Attention(nn.Module):
 
 
 class Layer(nn.Module):
-    def __init__(self, d_model, heads, ffn):
+    def __init__(self, d_model, heads, ffn, dropout=0.0):
         super().__init__()
         self.norm1 = nn.LayerNorm(d_model)
         self.attn = Attention(d_model, heads)
         self.norm2 = nn.LayerNorm(d_model)
         self.ffn = nn.Sequential(nn.Linear(d_model, ffn), nn.ReLU(), nn.Linear(ffn, d_model))
+        # residual dropout, training only (no parameters: the weights file and the C++ network are unchanged)
+        self.drop = nn.Dropout(dropout)
 
     def forward(self, h, mask, rel_pos, rel_index):
-        h = h + self.attn(self.norm1(h), mask, rel_pos, rel_index)
-        return h + self.ffn(self.norm2(h))
+        h = h + self.drop(self.attn(self.norm1(h), mask, rel_pos, rel_index))
+        return h + self.drop(self.ffn(self.norm2(h)))
 
 
 def central_hidden(generate, step, steps):
@@ -98,7 +100,7 @@ def attention_masks(generate, steps):
 
 class ProgressiveMaskTransformer(nn.Module):
     def __init__(self, state_width, d_model=256, heads=8, layers=6, ffn=512, max_tokens=81, iterations=3,
-                 kpe_hidden=512, mask_schedule="iteration"):
+                 kpe_hidden=512, mask_schedule="iteration", dropout=0.0):
         super().__init__()
         assert d_model % heads == 0 and mask_schedule in ("iteration", "layer", "none")
         self.state_width, self.max_tokens, self.iterations = state_width, max_tokens, iterations
@@ -107,7 +109,7 @@ class ProgressiveMaskTransformer(nn.Module):
         self.kpe = nn.Sequential(nn.Linear(2, kpe_hidden), nn.PReLU(), nn.Linear(kpe_hidden, d_model))
         self.step_embedding = nn.Parameter(torch.randn(iterations, d_model) * 0.02)
         self.rel_pos = nn.Parameter(torch.randn(2 * max_tokens - 1, d_model // heads) * 0.02)
-        self.layers = nn.ModuleList([Layer(d_model, heads, ffn) for _ in range(layers)])
+        self.layers = nn.ModuleList([Layer(d_model, heads, ffn, dropout) for _ in range(layers)])
         self.final_norm = nn.LayerNorm(d_model)
         self.decoder = nn.Sequential(nn.Linear(d_model, d_model), nn.PReLU(), nn.Linear(d_model, state_width))
 

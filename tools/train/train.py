@@ -96,7 +96,8 @@ def build_model(arch):
     kind = MODELS[arch["model"]]
     m = M.ProgressiveMaskTransformer(W.STATE, d_model=arch["d_model"], heads=arch["heads"], layers=arch["layers"],
                                      ffn=arch["ffn"], max_tokens=W.MAX_TOKENS, iterations=kind["iterations"],
-                                     kpe_hidden=arch["kpe_hidden"], mask_schedule=kind["mask_schedule"])
+                                     kpe_hidden=arch["kpe_hidden"], mask_schedule=kind["mask_schedule"],
+                                     dropout=arch.get("dropout", 0.0))
     with torch.no_grad():  # start exactly at the placeholder
         m.decoder[2].weight.zero_()
         m.decoder[2].bias.zero_()
@@ -300,6 +301,18 @@ def main():
                     help="left/right mirroring: each training window is mirrored with probability P (windows.Mirror; "
                          "default: as the checkpoint, 0 for a new run); recorded in the checkpoint, and a resumed run may "
                          "change it (its log notes where)")
+    ap.add_argument("--time-warp", type=float, default=None, metavar="P",
+                    help="speed augmentation: each training batch is, with probability P, played faster or slower "
+                         "(Takes.gather_warped; speed log-uniform in [1/S, S], S = --time-warp-range); default: as the "
+                         "checkpoint, 0 for a new run; recorded in the checkpoint, a resumed run may change it (its log notes where)")
+    ap.add_argument("--time-warp-range", type=float, default=1.25, metavar="S",
+                    help="the fastest speed of --time-warp (the slowest is 1/S; default 1.25)")
+    ap.add_argument("--dropout", type=float, default=None, metavar="P",
+                    help="residual dropout in every layer, training only (default: as the checkpoint, 0 for a new run); "
+                         "recorded in the checkpoint, a resumed run may change it (its log notes where)")
+    ap.add_argument("--restart-schedule", action="store_true",
+                    help="when resuming, start a new cosine schedule at the resumed window count: warm-up over --warmup "
+                         "windows to --lr, down to a tenth of it at --schedule-windows (or --windows); noted in the log")
     ap.add_argument("--take-weight", action="append", default=[], metavar="PREFIX=W",
                     help="draw the windows of takes whose file name starts with PREFIX W times as often (e.g. "
                          "dataset-1=3; repeatable; default: as the checkpoint, uniform for a new run); recorded in the "
@@ -357,6 +370,20 @@ def main():
         ap.error("--ema-windows H: H must be >= 0")
     if a.mirror is not None and not 0 <= a.mirror <= 1:
         ap.error("--mirror P: P must be in [0, 1]")
+    if a.time_warp is not None and not 0 <= a.time_warp <= 1:
+        ap.error("--time-warp P: P must be in [0, 1]")
+    if not a.time_warp_range >= 1:
+        ap.error("--time-warp-range S: S must be >= 1")
+    if a.dropout is not None and not 0 <= a.dropout < 1:
+        ap.error("--dropout P: P must be in [0, 1)")
+    if a.dropout is not None:
+        arch.pop("dropout", None)
+        if a.dropout > 0:
+            arch["dropout"] = a.dropout
+    if a.time_warp is not None:
+        arch.pop("time_warp", None)
+        if a.time_warp > 0:
+            arch["time_warp"] = [a.time_warp, a.time_warp_range]
     if a.take_weight:
         tw = {}
         for item in a.take_weight:
@@ -419,10 +446,13 @@ def main():
             log.append({"windows": windows, "loss": loss_config(arch)})
         if arch.get("take_weights") != ck["arch"].get("take_weights"):
             log.append({"windows": windows, "take_weights": arch.get("take_weights", {})})
-        for key in ("mirror", "ema_windows"):
+        for key in ("mirror", "ema_windows", "time_warp", "dropout"):
             if arch.get(key, 0.0) != ck["arch"].get(key, 0.0):
                 log.append({"windows": windows, key: arch.get(key, 0.0)})
         sched = dict(ck["schedule"], horizon=a.schedule_windows or a.windows)
+        if a.restart_schedule:  # a warm restart: the cosine again, from here
+            sched = dict(peak=a.lr, warmup=a.warmup, start=windows, horizon=a.schedule_windows or a.windows)
+            log.append({"windows": windows, "schedule": sched})
     ema, ema_decay = None, 0.0
     if arch.get("ema_windows", 0.0) > 0:
         ema_decay = math.exp(-a.batch / arch["ema_windows"])
@@ -443,6 +473,8 @@ def main():
                           takes.hips[sample].cpu(), B.CONTACT_JOINTS)
         # its own generator, so that the windows drawn are those of a run without mirroring (paired comparisons)
         mirror_rng = np.random.default_rng([a.seed, windows])
+    warp_p, warp_s = arch.get("time_warp", [0.0, 1.0])
+    warp_rng = np.random.default_rng([a.seed, windows, 1])  # its own generator, like the mirror's
     max_transition = max_transition_of(arch)
     validation = Validation(val_takes, mean, std, torch.tensor(z["bench_std"], device=dev), max_transition)
     nparams = sum(p.numel() for p in model.parameters())
@@ -485,8 +517,15 @@ def main():
             break
         n = int(rng.integers(W.MIN_TRANSITION, max_transition + 1))
         t = W.CONTEXT + n + 1
-        starts = takes.sample_starts(t, a.batch, rng, take_weight)
-        q, h, c = takes.gather(starts, t)
+        speed = 1.0
+        if warp_p > 0 and warp_rng.random() < warp_p:
+            speed = float(math.exp(warp_rng.uniform(-math.log(warp_s), math.log(warp_s))))
+        if speed != 1.0:
+            starts = takes.sample_starts(W.warped_span(t, speed), a.batch, rng, take_weight)
+            q, h, c = takes.gather_warped(starts, t, speed)
+        else:
+            starts = takes.sample_starts(t, a.batch, rng, take_weight)
+            q, h, c = takes.gather(starts, t)
         if mirror is not None:
             flip = torch.as_tensor(mirror_rng.random(a.batch) < mirror_p, device=dev)
             if bool(flip.any()):
@@ -495,7 +534,7 @@ def main():
                 q[flip], h[flip], c[flip] = mq, mh, mc
         win = W.Window(q, h, c, n, mean, std, takes.offsets, parents)
         for g in opt.param_groups:
-            g["lr"] = lr_at(windows, sched["horizon"], sched["peak"], sched["warmup"])
+            g["lr"] = lr_at(windows - sched.get("start", 0), sched["horizon"] - sched.get("start", 0), sched["peak"], sched["warmup"])
         outs, pw = train_outputs(model, win.x, arch.get("passes_trained", "all"), rng,
                                  first_pass_only=windows < arch.get("first_pass_windows", 0))
         loss, terms = window_losses(win, outs, mean, std, weights, pos_scale, pw, beta, squared)

@@ -114,6 +114,30 @@ class Takes:
         idx = torch.as_tensor(np.asarray(starts)[:, None] + np.arange(t)[None], device=self.device)
         return self.quats[idx], self.hips[idx], self.contacts[idx]
 
+    def gather_warped(self, starts, t, speed):
+        """t frames played `speed` times as fast: frame k is the take at starts + k * speed, rotations
+        normalised-lerped on the shorter arc between the two frames around it (at 30 fps nearly a SLERP),
+        the Hips linear, the contacts from the nearer frame. The starts must leave warped_span(t, speed)
+        frames in their take (sample_starts(warped_span(...)) does)."""
+        pos = np.arange(t, dtype=np.float64) * speed
+        i0 = np.floor(pos).astype(np.int64)
+        f = torch.tensor(pos - i0, dtype=torch.float32, device=self.device)[None, :, None]
+        idx0 = torch.as_tensor(np.asarray(starts)[:, None] + i0[None], device=self.device)
+        q0, q1 = self.quats[idx0], self.quats[idx0 + 1]
+        q1 = torch.where((q0 * q1).sum(-1, keepdim=True) < 0, -q1, q1)
+        fq = f[..., None]
+        q = q0 * (1 - fq) + q1 * fq
+        q = q / q.norm(dim=-1, keepdim=True)
+        h = self.hips[idx0] * (1 - f) + self.hips[idx0 + 1] * f
+        c = torch.where(f < 0.5, self.contacts[idx0], self.contacts[idx0 + 1])
+        return q, h, c
+
+
+def warped_span(t, speed):
+    """Frames of a take that t frames played `speed` times as fast read (the last one's right neighbour
+    included, which gather_warped always reads)."""
+    return int(math.floor((t - 1) * speed)) + 2
+
 
 # ----------------------------------------------------------------------------------------------
 # left/right mirroring (augmentation)
