@@ -312,7 +312,8 @@ def main():
                          "recorded in the checkpoint, a resumed run may change it (its log notes where)")
     ap.add_argument("--restart-schedule", action="store_true",
                     help="when resuming, start a new cosine schedule at the resumed window count: warm-up over --warmup "
-                         "windows to --lr, down to a tenth of it at --schedule-windows (or --windows); noted in the log")
+                         "windows to --lr, down to a tenth of it at --schedule-windows (or --windows); noted in the log; pass it "
+                         "once (a later resume with it restarts again)")
     ap.add_argument("--take-weight", action="append", default=[], metavar="PREFIX=W",
                     help="draw the windows of takes whose file name starts with PREFIX W times as often (e.g. "
                          "dataset-1=3; repeatable; default: as the checkpoint, uniform for a new run); recorded in the "
