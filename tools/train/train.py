@@ -377,14 +377,6 @@ def main():
         ap.error("--time-warp-range S: S must be >= 1")
     if a.dropout is not None and not 0 <= a.dropout < 1:
         ap.error("--dropout P: P must be in [0, 1)")
-    if a.dropout is not None:
-        arch.pop("dropout", None)
-        if a.dropout > 0:
-            arch["dropout"] = a.dropout
-    if a.time_warp is not None:
-        arch.pop("time_warp", None)
-        if a.time_warp > 0:
-            arch["time_warp"] = [a.time_warp, a.time_warp_range]
     if a.take_weight:
         tw = {}
         for item in a.take_weight:
@@ -398,11 +390,14 @@ def main():
         arch.pop("take_weights", None)
         if any(w != 1.0 for w in tw.values()):
             arch["take_weights"] = tw
-    for key, value in (("ema_windows", a.ema_windows), ("mirror", a.mirror)):  # may change on resume; 0 = off, absent
+    # options a resumed run may change: key -> (the option, what arch records); 0 = off, absent from arch
+    switches = {"ema_windows": (a.ema_windows, a.ema_windows), "mirror": (a.mirror, a.mirror),
+                "dropout": (a.dropout, a.dropout), "time_warp": (a.time_warp, [a.time_warp, a.time_warp_range])}
+    for key, (value, recorded) in switches.items():
         if value is not None:
             arch.pop(key, None)
             if value > 0:
-                arch[key] = value
+                arch[key] = recorded
     model = build_model(arch).to(dev)
     if a.export_only:
         if not ck:
@@ -447,7 +442,7 @@ def main():
             log.append({"windows": windows, "loss": loss_config(arch)})
         if arch.get("take_weights") != ck["arch"].get("take_weights"):
             log.append({"windows": windows, "take_weights": arch.get("take_weights", {})})
-        for key in ("mirror", "ema_windows", "time_warp", "dropout"):
+        for key in switches:
             if arch.get(key, 0.0) != ck["arch"].get(key, 0.0):
                 log.append({"windows": windows, key: arch.get(key, 0.0)})
         sched = dict(ck["schedule"], horizon=a.schedule_windows or a.windows)
