@@ -93,12 +93,37 @@ def load_model(path):
     return name, m, torch.tensor(np.asarray(mean)), torch.tensor(np.asarray(std)), sum(p.numel() for p in m.parameters()), info
 
 
+class Ensemble(torch.nn.Module):
+    """The mean of several networks' outputs on the same input (an output ensemble, not a weight average:
+    averaging the weights of independently trained networks does not give a working network)."""
+
+    def __init__(self, members):
+        super().__init__()
+        self.members = torch.nn.ModuleList(members)
+
+    def forward(self, x):
+        return sum(m(x) for m in self.members) / len(self.members)
+
+
+def load_ensemble(path):
+    """"A+B+C" -> load_model's tuple for the output ensemble of A, B and C, named ens(a+b+c) by their stems.
+    The members must share the input normalisation (the same packed training set), which is checked."""
+    parts = [load_model(p) for p in path.split("+")]
+    for p, m in zip(path.split("+"), parts):
+        if not (torch.equal(m[2], parts[0][2]) and torch.equal(m[3], parts[0][3])):
+            raise SystemExit(f"evaluate: {p} normalises its input differently from {path.split('+')[0]}; an ensemble needs one")
+    info = {"members": [m[5] for m in parts], "max_transition": min(m[5]["max_transition"] for m in parts)}
+    name = "ens(" + "+".join(m[0] for m in parts) + ")"
+    return name, Ensemble([m[1] for m in parts]).eval(), parts[0][2], parts[0][3], sum(m[4] for m in parts), info
+
+
 def load_models(paths):
-    """load_model for each path; a stem that repeats gets its folder's name in front (base/context_rot,
-    mirror/context_rot), since the results are keyed by name and two models must not share one."""
+    """load_model for each path ("A+B": load_ensemble); a stem that repeats gets its folder's name in
+    front (base/context_rot, mirror/context_rot), since the results are keyed by name and two models must
+    not share one."""
     models = []
     for path in paths:
-        m = load_model(path)
+        m = load_ensemble(path) if "+" in path else load_model(path)
         if any(m[0] == other[0] for other in models):
             m = (f"{os.path.basename(os.path.dirname(os.path.abspath(path)))}/{m[0]}",) + m[1:]
         if any(m[0] == other[0] for other in models):
@@ -333,7 +358,8 @@ def markdown(report):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("models", nargs="*", help="checkpoints (.pt) or weights (.safetensors)")
+    ap.add_argument("models", nargs="*", help="checkpoints (.pt) or weights (.safetensors); A+B+C: the mean of those "
+                                              "networks' outputs (an ensemble, its parameters summed)")
     ap.add_argument("--test", default="build/train/bandai_test.npz")
     ap.add_argument("--out", default="build/train/eval.json")
     ap.add_argument("--md", help="Markdown output (default: --out with .md)")

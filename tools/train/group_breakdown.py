@@ -11,7 +11,9 @@ same windows, and the group's share of the model's summed error over the part (a
 much larger than its share of the windows is where the pooled ratio is lost).
 
 Groups (--group): "archive" (dataset-1 or dataset-2, the file name's prefix), "content" (the file
-name's content: dataset-1 ones prefixed ds1:, every dataset-2 take pooled as ds2), or "style".
+name's content: dataset-1 ones prefixed ds1:, every dataset-2 take pooled as ds2), "content-style"
+(dataset-1 per content and style, ds1:walk:proud, dataset-2 per content, ds2:walk), or "style".
+A model argument A+B+C is the output ensemble of those networks (evaluate.py).
 --part: repeat or unseen (the test split), val or train (bandai_train.npz: the held-out validation
 takes, or the training takes themselves, to tell a generalisation gap from what a model never fits).
 """
@@ -38,14 +40,16 @@ def group_of(name, how):
         return archive
     if how == "content":
         return f"ds1:{content}" if archive == "ds1" else "ds2"
+    if how == "content-style":  # dataset-1 per content and style (one test take each), dataset-2 per content
+        return f"ds1:{content}:{style}" if archive == "ds1" else f"ds2:{content}"
     return style
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("models", nargs="+", help="checkpoints (.pt) or weights (.safetensors)")
+    ap.add_argument("models", nargs="+", help="checkpoints (.pt) or weights (.safetensors); A+B: an output ensemble (evaluate.py)")
     ap.add_argument("--part", choices=["repeat", "unseen", "val", "train"], default="repeat")
-    ap.add_argument("--group", choices=["archive", "content", "style"], default="archive")
+    ap.add_argument("--group", choices=["archive", "content", "content-style", "style"], default="archive")
     ap.add_argument("--test", default="build/train/bandai_test.npz")
     ap.add_argument("--train", default="build/train/bandai_train.npz")
     ap.add_argument("--lengths", type=int, nargs="*", default=[15, 30, 45])
