@@ -84,8 +84,11 @@ def load_model(path):
         info = {"windows_seen": ck["windows"], "model": ck["arch"]["model"],
                 "max_transition": TR.max_transition_of(ck["arch"])}
     else:
-        m = M.load(path)
-        _, meta = M.read_safetensors(path)
+        try:
+            m = M.load(path)
+            _, meta = M.read_safetensors(path)
+        except (OSError, ValueError) as e:
+            raise SystemExit(f"evaluate: {e}") from None
         layout = json.loads(meta["state_layout"])
         mean, std = np.array(layout["mean"], np.float32), np.array(layout["std"], np.float32)
         info = dict(json.loads(meta.get("training", "{}")), max_transition=layout["transition_frames"][1])

@@ -12,6 +12,7 @@ must stay the same network.
 import argparse
 import json
 import math
+import os
 import struct
 import sys
 
@@ -182,15 +183,26 @@ def write_safetensors(path, tensors, metadata=None):
 
 
 def read_safetensors(path):
+    """-> (tensors, metadata) of a float32 safetensors file; ValueError naming the file where it is not one."""
+    size = os.path.getsize(path)
     with open(path, "rb") as f:
-        n = struct.unpack("<Q", f.read(8))[0]
-        header = json.loads(f.read(n))
+        head = f.read(8)
+        n = struct.unpack("<Q", head)[0] if len(head) == 8 else 0
+        if not 2 <= n <= size - 8:  # checked before reading: another file's first bytes can claim any length
+            raise ValueError(f"{path}: not a safetensors file (header length {n}, file size {size})")
+        try:
+            header = json.loads(f.read(n))
+        except ValueError as e:
+            raise ValueError(f"{path}: not a safetensors file (header is not JSON: {e})") from None
         data = f.read()
     meta = header.pop("__metadata__", {})
     out = {}
     for name, e in header.items():
-        assert e["dtype"] == "F32", name
+        if e.get("dtype") != "F32":
+            raise ValueError(f"{path}: tensor {name}: dtype {e.get('dtype')}, only F32 is read")
         b, end = e["data_offsets"]
+        if not 0 <= b <= end <= len(data):
+            raise ValueError(f"{path}: tensor {name}: data_offsets {e['data_offsets']} outside the {len(data)} data bytes")
         out[name] = torch.frombuffer(bytearray(data[b:end]), dtype=torch.float32).reshape(e["shape"])
     return out, meta
 
