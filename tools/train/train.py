@@ -307,6 +307,10 @@ def main():
                          "checkpoint, 0 for a new run; recorded in the checkpoint, a resumed run may change it (its log notes where)")
     ap.add_argument("--time-warp-range", type=float, default=1.25, metavar="S",
                     help="the fastest speed of --time-warp (the slowest is 1/S; default 1.25)")
+    ap.add_argument("--time-warp-vary", type=int, default=None, metavar="F",
+                    help="with --time-warp: each window of a warped batch gets its own speed curve, the log-speed drawn "
+                         "every F frames and linear in between (windows.speed_curves), instead of one speed per batch; "
+                         "0: one speed (default: as the checkpoint, 0 for a new run; a resumed run may change it)")
     ap.add_argument("--dropout", type=float, default=None, metavar="P",
                     help="residual dropout in every layer, training only (default: as the checkpoint, 0 for a new run); "
                          "recorded in the checkpoint, a resumed run may change it (its log notes where)")
@@ -373,6 +377,8 @@ def main():
         ap.error("--mirror P: P must be in [0, 1]")
     if a.time_warp is not None and not 0 <= a.time_warp <= 1:
         ap.error("--time-warp P: P must be in [0, 1]")
+    if a.time_warp_vary is not None and a.time_warp_vary < 0:
+        ap.error("--time-warp-vary F: F must be >= 0 frames")
     if not a.time_warp_range >= 1:
         ap.error("--time-warp-range S: S must be >= 1")
     if a.dropout is not None and not 0 <= a.dropout < 1:
@@ -392,7 +398,8 @@ def main():
             arch["take_weights"] = tw
     # options a resumed run may change: key -> (the option, what arch records); 0 = off, absent from arch
     switches = {"ema_windows": (a.ema_windows, a.ema_windows), "mirror": (a.mirror, a.mirror),
-                "dropout": (a.dropout, a.dropout), "time_warp": (a.time_warp, [a.time_warp, a.time_warp_range])}
+                "dropout": (a.dropout, a.dropout), "time_warp": (a.time_warp, [a.time_warp, a.time_warp_range]),
+                "time_warp_vary": (a.time_warp_vary, a.time_warp_vary)}
     for key, (value, recorded) in switches.items():
         if value is not None:
             arch.pop(key, None)
@@ -470,6 +477,7 @@ def main():
         # its own generator, so that the windows drawn are those of a run without mirroring (paired comparisons)
         mirror_rng = np.random.default_rng([a.seed, windows])
     warp_p, warp_s = arch.get("time_warp", [0.0, 1.0])
+    warp_vary = arch.get("time_warp_vary", 0)
     warp_rng = np.random.default_rng([a.seed, windows, 1])  # its own generator, like the mirror's
     max_transition = max_transition_of(arch)
     validation = Validation(val_takes, mean, std, torch.tensor(z["bench_std"], device=dev), max_transition)
@@ -513,10 +521,16 @@ def main():
             break
         n = int(rng.integers(W.MIN_TRANSITION, max_transition + 1))
         t = W.CONTEXT + n + 1
-        speed = 1.0
+        speed, pos = 1.0, None
         if warp_p > 0 and warp_rng.random() < warp_p:
-            speed = float(math.exp(warp_rng.uniform(-math.log(warp_s), math.log(warp_s))))
-        if speed != 1.0:
+            if warp_vary > 0:
+                pos = W.speed_curves(a.batch, t, warp_s, warp_vary, warp_rng)
+            else:
+                speed = float(math.exp(warp_rng.uniform(-math.log(warp_s), math.log(warp_s))))
+        if pos is not None:
+            starts = takes.sample_starts(int(math.floor(pos.max())) + 2, a.batch, rng, take_weight)
+            q, h, c = takes.gather_at(starts, pos)
+        elif speed != 1.0:
             starts = takes.sample_starts(W.warped_span(t, speed), a.batch, rng, take_weight)
             q, h, c = takes.gather_warped(starts, t, speed)
         else:

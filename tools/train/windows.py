@@ -119,10 +119,17 @@ class Takes:
         normalised-lerped on the shorter arc between the two frames around it (at 30 fps nearly a SLERP),
         the Hips linear, the contacts from the nearer frame. The starts must leave warped_span(t, speed)
         frames in their take (sample_starts(warped_span(...)) does)."""
-        pos = np.arange(t, dtype=np.float64) * speed
+        return self.gather_at(starts, np.arange(t, dtype=np.float64) * speed)
+
+    def gather_at(self, starts, pos):
+        """Windows read at fractional frame offsets: frame k of window b is the take at starts[b] + pos[k]
+        (pos [t], every window the same) or starts[b] + pos[b, k] (pos [B, t]), interpolated as
+        gather_warped says. The starts must leave floor(max(pos)) + 2 frames in their take."""
+        pos = np.asarray(pos, np.float64)
         i0 = np.floor(pos).astype(np.int64)
-        f = torch.tensor(pos - i0, dtype=torch.float32, device=self.device)[None, :, None]
-        idx0 = torch.as_tensor(np.asarray(starts)[:, None] + i0[None], device=self.device)
+        f = torch.tensor(pos - i0, dtype=torch.float32, device=self.device)
+        f = f[None, :, None] if f.ndim == 1 else f[:, :, None]
+        idx0 = torch.as_tensor(np.asarray(starts)[:, None] + (i0[None] if i0.ndim == 1 else i0), device=self.device)
         q0, q1 = self.quats[idx0], self.quats[idx0 + 1]
         q1 = torch.where((q0 * q1).sum(-1, keepdim=True) < 0, -q1, q1)
         fq = f[..., None]
@@ -137,6 +144,21 @@ def warped_span(t, speed):
     """Frames of a take that t frames played `speed` times as fast read (the last one's right neighbour
     included, which gather_warped always reads)."""
     return int(math.floor((t - 1) * speed)) + 2
+
+
+def speed_curves(count, t, max_speed, every, rng):
+    """[count, t] frame offsets for Takes.gather_at of windows whose speed varies along them: the log of
+    the speed drawn uniformly in [-log S, log S] (S = max_speed) at frames 0, every, 2 every, ... and
+    linear in between, the offsets its running sum from 0. A uniform warp keeps the timing inside a
+    window; this one also moves a step or a swing earlier or later against its neighbours, so that a take
+    seen once (dataset-1's one take per content and style) is seen with other timings."""
+    knots = np.arange(0, t + every, every, dtype=np.float64)
+    log_speed = rng.uniform(-math.log(max_speed), math.log(max_speed), size=(count, len(knots)))
+    mid = np.arange(t - 1, dtype=np.float64) + 0.5  # step k -> k + 1 at the speed of its middle
+    j = np.minimum((mid // every).astype(np.int64), len(knots) - 2)
+    w = (mid - knots[j]) / every
+    steps = np.exp(log_speed[:, j] * (1 - w) + log_speed[:, j + 1] * w)
+    return np.concatenate([np.zeros((count, 1)), np.cumsum(steps, axis=1)], axis=1)
 
 
 # ----------------------------------------------------------------------------------------------
