@@ -303,7 +303,7 @@ def main():
                          "change it (its log notes where)")
     ap.add_argument("--time-warp", type=float, default=None, metavar="P",
                     help="speed augmentation: each training batch is, with probability P, played faster or slower "
-                         "(Takes.gather_warped; speed log-uniform in [1/S, S], S = --time-warp-range); default: as the "
+                         "(Takes.gather_at; speed log-uniform in [1/S, S], S = --time-warp-range); default: as the "
                          "checkpoint, 0 for a new run; recorded in the checkpoint, a resumed run may change it (its log notes where)")
     ap.add_argument("--time-warp-range", type=float, default=1.25, metavar="S",
                     help="the fastest speed of --time-warp (the slowest is 1/S; default 1.25)")
@@ -521,18 +521,13 @@ def main():
             break
         n = int(rng.integers(W.MIN_TRANSITION, max_transition + 1))
         t = W.CONTEXT + n + 1
-        speed, pos = 1.0, None
         if warp_p > 0 and warp_rng.random() < warp_p:
             if warp_vary > 0:
                 pos = W.speed_curves(a.batch, t, warp_s, warp_vary, warp_rng)
             else:
-                speed = float(math.exp(warp_rng.uniform(-math.log(warp_s), math.log(warp_s))))
-        if pos is not None:
-            starts = takes.sample_starts(int(math.floor(pos.max())) + 2, a.batch, rng, take_weight)
+                pos = np.arange(t, dtype=np.float64) * math.exp(warp_rng.uniform(-math.log(warp_s), math.log(warp_s)))
+            starts = takes.sample_starts(W.span_of(pos), a.batch, rng, take_weight)
             q, h, c = takes.gather_at(starts, pos)
-        elif speed != 1.0:
-            starts = takes.sample_starts(W.warped_span(t, speed), a.batch, rng, take_weight)
-            q, h, c = takes.gather_warped(starts, t, speed)
         else:
             starts = takes.sample_starts(t, a.batch, rng, take_weight)
             q, h, c = takes.gather(starts, t)

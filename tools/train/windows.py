@@ -114,17 +114,12 @@ class Takes:
         idx = torch.as_tensor(np.asarray(starts)[:, None] + np.arange(t)[None], device=self.device)
         return self.quats[idx], self.hips[idx], self.contacts[idx]
 
-    def gather_warped(self, starts, t, speed):
-        """t frames played `speed` times as fast: frame k is the take at starts + k * speed, rotations
-        normalised-lerped on the shorter arc between the two frames around it (at 30 fps nearly a SLERP),
-        the Hips linear, the contacts from the nearer frame. The starts must leave warped_span(t, speed)
-        frames in their take (sample_starts(warped_span(...)) does)."""
-        return self.gather_at(starts, np.arange(t, dtype=np.float64) * speed)
-
     def gather_at(self, starts, pos):
         """Windows read at fractional frame offsets: frame k of window b is the take at starts[b] + pos[k]
-        (pos [t], every window the same) or starts[b] + pos[b, k] (pos [B, t]), interpolated as
-        gather_warped says. The starts must leave floor(max(pos)) + 2 frames in their take."""
+        (pos [t], every window the same: np.arange(t) * speed plays them `speed` times as fast) or
+        starts[b] + pos[b, k] (pos [B, t]); rotations normalised-lerped on the shorter arc between the two
+        frames around it (at 30 fps nearly a SLERP), the Hips linear, the contacts from the nearer frame.
+        The starts must leave span_of(pos) frames in their take (sample_starts(span_of(pos)) does)."""
         pos = np.asarray(pos, np.float64)
         i0 = np.floor(pos).astype(np.int64)
         f = torch.tensor(pos - i0, dtype=torch.float32, device=self.device)
@@ -140,10 +135,10 @@ class Takes:
         return q, h, c
 
 
-def warped_span(t, speed):
-    """Frames of a take that t frames played `speed` times as fast read (the last one's right neighbour
-    included, which gather_warped always reads)."""
-    return int(math.floor((t - 1) * speed)) + 2
+def span_of(pos):
+    """Frames of a take that Takes.gather_at(starts, pos) reads from each start (the last frame's right
+    neighbour included, which it always reads)."""
+    return int(math.floor(np.max(pos))) + 2
 
 
 def speed_curves(count, t, max_speed, every, rng):
